@@ -1,0 +1,73 @@
+// The fragment stage's contract: what a fragment functor receives and what it may write.
+//
+// A fragment functor is a C++ object with a templated call operator,
+//
+//     struct MyShader {
+//       template <class T>  // T: a quad lane type (simd::qfloat or scalar::qfloat)
+//       void operator()(const MyVaryings<T>& in, Fragment<T>& frag) const {
+//         frag.color = glm::vec<4, T>(in.uv.x, in.uv.y, T(0.0f), T(1.0f));
+//       }
+//       // Optional declarations, as a shader compiler would derive them:
+//       static constexpr bool discards = false;     // calls frag.discard(...)
+//       static constexpr bool writesDepth = false;  // writes frag.gl_FragDepth
+//     };
+//
+// It runs once per 2x2 quad, on all four lanes at once: lanes whose pixel the triangle does not
+// cover are helper invocations (gl_HelperInvocation), computed only so that derivatives and
+// texture LOD work; their outputs are thrown away. The varyings struct is a template on the lane
+// type whose instance for float is what the vertex functor returns (see pipeline.h).
+//
+// Early depth testing happens when the functor neither discards nor writes depth, as on a GPU;
+// otherwise the depth test runs after it.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+
+#include <glm/vec4.hpp>
+
+#include "tessera/shading/lanes.h"
+
+namespace tessera {
+
+template <class T>
+struct Fragment {
+  using qbool = qbool_for<T>;
+  // --- inputs (GLSL built-ins) ---
+  /// Window coordinates of the pixel centre (x + 0.5, y + 0.5) in the convention's window space,
+  /// window depth, and 1 / w_clip.
+  glm::vec<4, T> gl_FragCoord;
+  bool gl_FrontFacing = true;
+  /// Index of the triangle within its draw (after strip/fan assembly); clipping keeps it.
+  int32_t gl_PrimitiveID = 0;
+  /// True in lanes whose pixel is not covered.
+  qbool gl_HelperInvocation = false;
+
+  // --- outputs ---
+  /// layout(location = 0) out vec4: the colour sent to the output merger.
+  glm::vec<4, T> color{T(0.0f)};
+  /// Replaces the interpolated depth; read only if the functor declares writesDepth.
+  T gl_FragDepth = T(0.0f);
+
+  /// Discards the lanes in `lanes` (GLSL's discard inside a divergent branch); discard() discards
+  /// the whole quad's invocations.
+  void discard(qbool lanes) { killed = killed | lanes; }
+  void discard() { killed = qbool(true); }
+  /// Lanes discarded so far.
+  qbool killed = false;
+};
+
+namespace detail {
+template <class FS>
+constexpr bool fsDiscards() {
+  if constexpr (requires { FS::discards; }) return FS::discards;
+  return false;
+}
+template <class FS>
+constexpr bool fsWritesDepth() {
+  if constexpr (requires { FS::writesDepth; }) return FS::writesDepth;
+  return false;
+}
+}  // namespace detail
+
+}  // namespace tessera

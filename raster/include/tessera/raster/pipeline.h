@@ -1,0 +1,192 @@
+// The draw call: tessera's graphics pipeline, stage by stage.
+//
+//   input assembly     topology + indices -> triangle list             (bin.h: assembleTriangles)
+//   vertex stage       vertex functor once per referenced vertex      (here: runVertexStage)
+//   [tessellation]     optional: replaces the vertex outputs           (a Tessellation functor)
+//   primitive assembly facing and zero-area culling, clipping          (clip.h, setup.h)
+//   setup              fixed-point edges, interpolation planes        (setup.h)
+//   binning            triangles into 64x64 tiles, in order           (bin.h)
+//   tiles              per tile: quads, fragment functor, merge        (quad.h, output_merger.h)
+//
+// A vertex functor pulls its own attributes:
+//
+//     template <class T> struct MyVaryings { glm::vec<2, T> uv; };
+//     struct MyVertexShader {
+//       const glm::vec3* positions; const glm::vec2* uvs; glm::mat4 mvp;
+//       MyVaryings<float> operator()(uint32_t vertexIndex, glm::vec4& gl_Position) const {
+//         gl_Position = mvp * glm::vec4(positions[vertexIndex], 1.0f);
+//         return {uvs[vertexIndex]};
+//       }
+//     };
+//
+// The varyings struct is a template on the scalar type; the pipeline instantiates it for the quad
+// lane types to hand the fragment functor (fragment.h) its interpolated inputs. Its members must be
+// floats (or glm vectors of them) only, nothing else.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
+
+#include "tessera/raster/bin.h"
+#include "tessera/raster/clip.h"
+#include "tessera/raster/fragment.h"
+#include "tessera/raster/quad.h"
+#include "tessera/raster/setup.h"
+#include "tessera/raster/state.h"
+#include "tessera/raster/target.h"
+#include "tessera/raster/threading.h"
+#include "tessera/raster/trace.h"
+
+namespace tessera {
+
+/// What to draw: the vertex count and an optional index buffer, plus the pipeline state.
+struct DrawCall {
+  PipelineState state;
+  uint32_t vertexCount = 0;
+  IndexType indexType = IndexType::none;
+  const void* indices = nullptr;
+  uint32_t indexCount = 0;  // with indexType none, vertexCount vertices are drawn in order
+};
+
+/// The tessellation slot: a functor called with the vertex stage's outputs, which it may replace
+/// (add vertices, rewrite the triangle list). NoTessellation leaves them as they are.
+struct NoTessellation {
+  void operator()(VertexStageOutput&) const {}
+};
+
+namespace detail {
+
+template <class V>
+struct varyings_of;
+template <template <class> class V>
+struct varyings_of<V<float>> {
+  template <class T>
+  using type = V<T>;
+};
+
+// Sets up everything that does not depend on the functors' types.
+struct DrawPlan {
+  AssemblyParams assembly;
+  ShadeState shade;
+  TileGrid grid;
+  PixelRect bounds;
+  TargetView target;
+};
+
+DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride);
+
+/// Primitive assembly, setup and binning of all triangles, in parallel chunks.
+std::vector<SetupChunk> assembleAndBin(const DrawPlan& plan, const VertexStageOutput& vertices);
+
+/// Converts output-image coordinates to window coordinates of the draw's convention.
+inline void outputToWindow(const TargetView& tv, int32_t x, int32_t y, int32_t& wx, int32_t& wy) {
+  wx = x;
+  wy = tv.flipY ? tv.height - 1 - y : y;
+}
+
+template <class T, class VS, class FS, class Trace>
+DrawStats runTiles(const DrawPlan& plan, const std::vector<SetupChunk>& chunks, const FS& fs,
+                   Trace* trace) {
+  using VF = std::invoke_result_t<const VS&, uint32_t, glm::vec4&>;
+  using VT = typename varyings_of<VF>::template type<T>;
+  static_assert(sizeof(VT) == sizeof(VF) * (sizeof(T) / sizeof(float)),
+                "the varyings template must hold only floats (and glm vectors of floats)");
+  int32_t traceX = -1, traceY = -1;
+  if constexpr (Trace::enabled) outputToWindow(plan.target, trace->x, trace->y, traceX, traceY);
+
+  const TileGrid& grid = plan.grid;
+  std::vector<DrawStats> tileStats(size_t(grid.count()));
+  parallelFor(size_t(grid.count()), [&](size_t tile) {
+    const int32_t tx = int32_t(tile) % grid.tilesX, ty = int32_t(tile) / grid.tilesX;
+    PixelRect area;
+    area.x0 = std::max(grid.originX + tx * kTileSize, plan.bounds.x0);
+    area.y0 = std::max(grid.originY + ty * kTileSize, plan.bounds.y0);
+    area.x1 = std::min(grid.originX + (tx + 1) * kTileSize - 1, plan.bounds.x1);
+    area.y1 = std::min(grid.originY + (ty + 1) * kTileSize - 1, plan.bounds.y1);
+    DrawStats& stats = tileStats[tile];
+    QuadShader<T, VT, FS, Trace> shader(plan.shade, fs, plan.target, trace, traceX, traceY);
+    for (const SetupChunk& chunk : chunks) {
+      for (uint32_t i = chunk.binOffset[tile]; i < chunk.binOffset[tile + 1]; ++i) {
+        const TriangleSetup& t = chunk.triangles[chunk.binItems[i]];
+        rasterizeTriangle<T>(t, chunk.varyings.data() + t.varyings, area, shader, stats);
+      }
+    }
+  });
+  DrawStats total;
+  for (const DrawStats& s : tileStats) total += s;  // tile order: deterministic
+  return total;
+}
+
+}  // namespace detail
+
+/// Runs the vertex functor on every vertex the triangle list references (in parallel), caching
+/// the results by index.
+template <class VS>
+void runVertexStage(const VS& vs, uint32_t vertexCount, VertexStageOutput& out) {
+  using VF = std::invoke_result_t<const VS&, uint32_t, glm::vec4&>;
+  static_assert(std::is_trivially_copyable_v<VF> && sizeof(VF) % sizeof(float) == 0,
+                "vertex functors return a struct of floats");
+  out.stride = uint32_t(sizeof(VF) / sizeof(float));
+  out.position.assign(vertexCount, glm::vec4(0.0f));
+  out.varyings.assign(size_t(vertexCount) * out.stride, 0.0f);
+  std::vector<uint8_t> referenced(vertexCount, 0);
+  for (uint32_t v : out.triangles) referenced[v] = 1;
+  constexpr uint32_t kBlock = 1024;
+  parallelFor((size_t(vertexCount) + kBlock - 1) / kBlock, [&](size_t block) {
+    uint32_t begin = uint32_t(block) * kBlock, end = std::min(vertexCount, begin + kBlock);
+    for (uint32_t v = begin; v < end; ++v) {
+      if (!referenced[v]) continue;
+      VF r = vs(v, out.position[v]);
+      std::memcpy(out.varyings.data() + size_t(v) * out.stride, &r, sizeof(VF));
+    }
+  });
+}
+
+/// Draws. Throws std::invalid_argument for an invalid call (an index past the vertex count,
+/// attachments of different sizes, no attachment at all) before anything is written.
+/// `trace`, when given, records the history of one pixel (trace.h).
+template <class VS, class FS, class Tess = NoTessellation, class Trace = NoTrace>
+DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const FS& fs,
+               const Tess& tess = {}, Trace* trace = nullptr) {
+  using VF = std::invoke_result_t<const VS&, uint32_t, glm::vec4&>;
+  const uint32_t count = call.indexType == IndexType::none ? call.vertexCount : call.indexCount;
+  detail::DrawPlan plan = detail::planDraw(call, fb, uint32_t(sizeof(VF) / sizeof(float)));
+  VertexStageOutput vertices;
+  vertices.triangles = assembleTriangles(call.state.topology, call.state.raster.provokingVertex,
+                                         call.indexType, call.indices, count, call.vertexCount);
+  runVertexStage(vs, call.vertexCount, vertices);
+  if constexpr (!std::is_same_v<Tess, NoTessellation>) {
+    const uint32_t stride = vertices.stride;
+    tess(vertices);
+    if (vertices.stride != stride)
+      throw std::logic_error("a tessellation stage must keep the varyings' layout");
+  }
+  std::vector<SetupChunk> chunks = detail::assembleAndBin(plan, vertices);
+  DrawStats stats;
+  if (simdEnabled()) {
+    stats = detail::runTiles<simd::qfloat, VS>(plan, chunks, fs, trace);
+  } else {
+    stats = detail::runTiles<scalar::qfloat, VS>(plan, chunks, fs, trace);
+  }
+  stats.triangles = vertices.triangles.size() / 3;
+  for (const SetupChunk& c : chunks) {
+    stats.clipped += c.clipped;
+    stats.dropped += c.dropped;
+    stats.setupTriangles += c.triangles.size();
+  }
+  return stats;
+}
+
+/// Draws with a pixel trace: the same code path as draw(), recording into `trace`.
+template <class VS, class FS, class Tess = NoTessellation>
+DrawStats drawTraced(const DrawCall& call, const Framebuffer& fb, const VS& vs, const FS& fs,
+                     PixelTrace& trace, const Tess& tess = {}) {
+  return draw(call, fb, vs, fs, tess, &trace);
+}
+
+}  // namespace tessera

@@ -1,0 +1,355 @@
+// The tile stage: rasterize a set-up triangle into 2x2 quads, interpolate, shade, merge.
+//
+// For one triangle inside one tile:
+//   1. 8x8 blocks: each edge function is evaluated at the block's corners (64-bit). A block outside
+//      any edge is skipped; a block inside all three is fully covered (no per-pixel edge tests); a
+//      block that an edge crosses is stepped quad by quad in 32-bit lanes (the values of a crossing
+//      edge are bounded by 7 (|dx| + |dy|) < 2^28 there).
+//   2. Each quad with at least one covered pixel is shaded on all four lanes: the uncovered ones
+//      are helper lanes.
+//   3. Early depth (when the functor allows it), perspective-correct varyings, the fragment functor,
+//      late depth, blending and the write to the target.
+// The lane type T decides SIMD or scalar; the arithmetic is identical.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+#include "tessera/raster/fragment.h"
+#include "tessera/raster/output_merger.h"
+#include "tessera/raster/setup.h"
+#include "tessera/raster/state.h"
+#include "tessera/raster/target.h"
+#include "tessera/raster/trace.h"
+
+namespace tessera {
+
+/// Counts of what a draw did, summed over tiles in tile order.
+struct DrawStats {
+  uint64_t triangles = 0;       // assembled input triangles
+  uint64_t clipped = 0;         // input triangles that needed clipping
+  uint64_t dropped = 0;         // input triangles with NaN or Inf positions
+  uint64_t setupTriangles = 0;  // triangles that reached rasterization (after clip and cull)
+  uint64_t quads = 0;           // quads shaded (fragment functor invocations)
+  uint64_t fragments = 0;       // covered lanes shaded
+  uint64_t helperLanes = 0;     // helper lanes shaded
+  uint64_t earlyRejected = 0;   // covered lanes rejected by early depth before shading
+  uint64_t written = 0;         // fragments that reached the colour or depth target
+  DrawStats& operator+=(const DrawStats& o) {
+    triangles += o.triangles;
+    clipped += o.clipped;
+    dropped += o.dropped;
+    setupTriangles += o.setupTriangles;
+    quads += o.quads;
+    fragments += o.fragments;
+    helperLanes += o.helperLanes;
+    earlyRejected += o.earlyRejected;
+    written += o.written;
+    return *this;
+  }
+};
+
+namespace detail {
+
+/// Where a draw writes: the framebuffer seen in window coordinates of the convention.
+struct TargetView {
+  uint8_t* color = nullptr;
+  size_t colorPitch = 0;
+  size_t colorBpp = 0;
+  Format format = Format::rgba8Unorm;
+  float* depth = nullptr;
+  size_t depthPitch = 0;  // floats
+  int32_t height = 0;
+  bool flipY = false;  // GL: window row y is picture row height - 1 - y
+  int32_t pictureRow(int32_t y) const { return flipY ? height - 1 - y : y; }
+  uint8_t* colorAt(int32_t x, int32_t y) const {
+    return color + size_t(pictureRow(y)) * colorPitch + size_t(x) * colorBpp;
+  }
+  float* depthAt(int32_t x, int32_t y) const {
+    return depth + size_t(pictureRow(y)) * depthPitch + size_t(x);
+  }
+};
+
+/// Per-draw state of the fragment and output-merger stages.
+struct ShadeState {
+  DepthState depth;
+  BlendState blend;
+  float minDepth = 0.0f, maxDepth = 1.0f;
+  uint32_t stride = 0;
+  bool anyNoPerspective = false;
+  std::vector<uint8_t> noPerspective;  // per varying float
+};
+
+/// Packs the interpolated varyings (stride lanes) into the functor's struct.
+template <class VT, class T>
+inline void packVaryings(VT& out, const T* values) {
+  static_assert(std::is_trivially_copyable_v<VT>, "varyings must be trivially copyable");
+  std::memcpy(static_cast<void*>(&out), values, sizeof(VT));
+}
+
+template <class T, class VT, class FS, class Trace>
+class QuadShader {
+ public:
+  using B = qbool_for<T>;
+  static constexpr bool kLateDepth = fsDiscards<FS>() || fsWritesDepth<FS>();
+  static constexpr uint32_t kStride = sizeof(VT) / sizeof(T);
+
+  QuadShader(const ShadeState& st, const FS& fs, const TargetView& tv, Trace* trace,
+             int32_t traceX, int32_t traceY)
+      : st_(st), fs_(fs), tv_(tv), trace_(trace), traceX_(traceX), traceY_(traceY) {}
+
+  /// Shades the quad with top-left (window) pixel (qx, qy); `mask` = covered lanes.
+  void shade(const TriangleSetup& t, const float* vary, int32_t qx, int32_t qy, unsigned mask,
+             DrawStats& stats) {
+    const unsigned covered = mask;
+    // Lane pixel centres relative to vertex 0 (exact in float: both are multiples of 2^-8 within
+    // +-2^15).
+    const T dx = T(float(qx) + 0.5f - t.x0) + T(0.0f, 1.0f, 0.0f, 1.0f);
+    const T dy = T(float(qy) + 0.5f - t.y0) + T(0.0f, 0.0f, 1.0f, 1.0f);
+    const T l1 = T(t.l1x) * dx + T(t.l1y) * dy;
+    const T l2 = T(t.l2x) * dx + T(t.l2y) * dy;
+    T z = T(t.z0) + l1 * T(t.dz1) + l2 * T(t.dz2);
+    z = min(max(z, T(st_.minDepth)), T(st_.maxDepth));
+
+    uint8_t* cpx[4];
+    float* dpx[4];
+    lanePointers(qx, qy, mask, cpx, dpx);
+
+    // Early depth.
+    alignas(16) float stored[4] = {0, 0, 0, 0};
+    const bool depthTest = st_.depth.testEnable && tv_.depth;
+    if (depthTest) {
+      for (int i = 0; i < 4; ++i) stored[i] = *dpx[i];
+    }
+    if constexpr (!kLateDepth) {
+      if (depthTest) {
+        unsigned pass = depthCompare(st_.depth.compareOp, z, T::load(stored)).bits();
+        if constexpr (Trace::enabled) traceEarly(t, qx, qy, covered, z, stored, pass);
+        stats.earlyRejected += popcount4(mask & ~pass);
+        mask &= pass;
+        if (!mask) return;
+        if (st_.depth.writeEnable) writeDepth(z, mask, dpx);
+      }
+    }
+
+    // Perspective-correct barycentrics: interpolate 1/w and l_k / w_k linearly, then divide.
+    const T q = T(t.q0) + l1 * T(t.q1 - t.q0) + l2 * T(t.q2 - t.q0);
+    const T rq = T(1.0f) / q;
+    const T p1 = l1 * T(t.q1) * rq;
+    const T p2 = l2 * T(t.q2) * rq;
+
+    T values[kStride > 0 ? kStride : 1];
+    const uint32_t n = st_.stride;
+    const float* v0 = vary;
+    const float* d1 = vary + n;
+    const float* d2 = vary + 2 * n;
+    if (!st_.anyNoPerspective) {
+      for (uint32_t k = 0; k < kStride; ++k) values[k] = T(v0[k]) + p1 * T(d1[k]) + p2 * T(d2[k]);
+    } else {
+      for (uint32_t k = 0; k < kStride; ++k) {
+        bool np = st_.noPerspective[k];
+        values[k] = T(v0[k]) + (np ? l1 : p1) * T(d1[k]) + (np ? l2 : p2) * T(d2[k]);
+      }
+    }
+    VT in;
+    packVaryings(in, values);
+
+    Fragment<T> frag;
+    frag.gl_FragCoord = glm::vec<4, T>(T(float(qx) + 0.5f) + T(0.0f, 1.0f, 0.0f, 1.0f),
+                                       T(float(qy) + 0.5f) + T(0.0f, 0.0f, 1.0f, 1.0f), z, q);
+    frag.gl_FrontFacing = t.frontFacing;
+    frag.gl_PrimitiveID = int32_t(t.primitiveId);
+    frag.gl_HelperInvocation = !B::fromBits(mask);
+    fs_(in, frag);
+
+    stats.quads += 1;
+    stats.fragments += popcount4(mask);
+    stats.helperLanes += 4 - popcount4(mask);
+
+    unsigned live = mask;
+    unsigned killed = frag.killed.bits();
+    if constexpr (!fsDiscards<FS>()) {
+      if (killed) throw std::logic_error(
+          "fragment functor called discard() without declaring `static constexpr bool discards "
+          "= true` (needed to disable early depth)");
+    }
+    live &= ~killed;
+    T fragDepth = z;
+    unsigned depthPass = live;
+    if constexpr (kLateDepth) {
+      if constexpr (fsWritesDepth<FS>()) {
+        fragDepth = min(max(frag.gl_FragDepth, T(st_.minDepth)), T(st_.maxDepth));
+      }
+      if (depthTest) {
+        depthPass = live & depthCompare(st_.depth.compareOp, fragDepth, T::load(stored)).bits();
+        if (st_.depth.writeEnable && depthPass) writeDepth(fragDepth, depthPass, dpx);
+      }
+    }
+    if constexpr (Trace::enabled) traceShaded(t, qx, qy, covered, mask, killed, depthPass, fragDepth,
+                                              stored, values, frag.color);
+    if (tv_.color && depthPass) mergeColor(tv_.format, st_.blend, frag.color, depthPass, cpx);
+    stats.written += popcount4(depthPass);
+  }
+
+ private:
+  static unsigned popcount4(unsigned m) { return unsigned(__builtin_popcount(m & 15u)); }
+
+  void lanePointers(int32_t qx, int32_t qy, unsigned mask, uint8_t* cpx[4], float* dpx[4]) const {
+    // Uncovered lanes may lie outside the target (odd sizes, the bounds' edges): they point at the
+    // first covered lane's pixel, which is read for the quad's vector loads but never written
+    // through them.
+    const int first = __builtin_ctz(mask);
+    for (int i = 0; i < 4; ++i) {
+      int j = ((mask >> i) & 1u) ? i : first;
+      int32_t x = qx + (j & 1), y = qy + (j >> 1);
+      if (tv_.color) cpx[i] = tv_.colorAt(x, y);
+      if (tv_.depth) dpx[i] = tv_.depthAt(x, y);
+    }
+  }
+
+  static void writeDepth(T z, unsigned mask, float* const dpx[4]) {
+    alignas(16) float zs[4];
+    z.store(zs);
+    for (int i = 0; i < 4; ++i)
+      if ((mask >> i) & 1u) *dpx[i] = zs[i];
+  }
+
+  // --- trace hooks (compiled only for an enabled trace policy) ---
+  int traceLane(int32_t qx, int32_t qy) const {
+    int32_t dx = traceX_ - qx, dy = traceY_ - qy;
+    if (dx < 0 || dx > 1 || dy < 0 || dy > 1) return -1;
+    return int(dx + 2 * dy);
+  }
+  void traceEarly(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered, T z,
+                  const float* stored, unsigned pass) {
+    int lane = traceLane(qx, qy);
+    if (lane < 0 || !((covered >> lane) & 1u) || ((pass >> lane) & 1u)) return;
+    // Rejected by early depth: the functor will not run for this quad's lane.
+    FragmentRecord r = baseRecord(t, qx, qy, lane, covered);
+    r.depth = z[lane];
+    r.storedDepth = stored[lane];
+    r.depthTested = true;
+    r.earlyDepth = true;
+    r.depthPassed = false;
+    trace_->fragments.push_back(std::move(r));
+  }
+  void traceShaded(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered,
+                   unsigned mask, unsigned killed, unsigned depthPass, T depth,
+                   const float* stored, const T* values, const glm::vec<4, T>& color) {
+    int lane = traceLane(qx, qy);
+    if (lane < 0 || !((mask >> lane) & 1u)) return;
+    FragmentRecord r = baseRecord(t, qx, qy, lane, covered);
+    const bool depthTest = st_.depth.testEnable && tv_.depth;
+    r.depth = depth[lane];
+    r.storedDepth = stored[lane];
+    r.depthTested = depthTest;
+    r.earlyDepth = depthTest && !kLateDepth;
+    r.shaded = true;
+    r.discarded = (killed >> lane) & 1u;
+    r.depthPassed = r.discarded ? false : ((depthPass >> lane) & 1u) != 0;
+    r.written = ((depthPass >> lane) & 1u) && tv_.color;
+    for (uint32_t k = 0; k < kStride; ++k) r.varyings.push_back(values[k][lane]);
+    r.color = glm::vec4(color.x[lane], color.y[lane], color.z[lane], color.w[lane]);
+    trace_->fragments.push_back(std::move(r));
+  }
+  FragmentRecord baseRecord(const TriangleSetup& t, int32_t qx, int32_t qy, int lane,
+                            unsigned covered) const {
+    FragmentRecord r;
+    r.drawIndex = trace_->drawIndex;
+    r.primitiveId = t.primitiveId;
+    r.frontFacing = t.frontFacing;
+    r.quadX = qx;
+    r.quadY = qy;
+    r.lane = lane;
+    r.coverageMask = covered;
+    return r;
+  }
+
+  const ShadeState& st_;
+  const FS& fs_;
+  const TargetView& tv_;
+  Trace* trace_;
+  int32_t traceX_, traceY_;
+};
+
+/// Rasterizes triangle `t` inside `area` (a tile intersected with the draw's bounds; its origin is
+/// a multiple of 8) and calls shader.shade for every quad with a covered pixel, row by row.
+template <class T, class Shader>
+void rasterizeTriangle(const TriangleSetup& t, const float* vary, const PixelRect& area,
+                       Shader& shader, DrawStats& stats) {
+  using I = qint_for<T>;
+  PixelRect r;
+  r.x0 = std::max(t.bbox.x0, area.x0);
+  r.y0 = std::max(t.bbox.y0, area.y0);
+  r.x1 = std::min(t.bbox.x1, area.x1);
+  r.y1 = std::min(t.bbox.y1, area.y1);
+  if (r.empty()) return;
+
+  for (int32_t by = r.y0 & ~7; by <= r.y1; by += 8) {
+    for (int32_t bx = r.x0 & ~7; bx <= r.x1; bx += 8) {
+      // Classify the block against each edge (64-bit).
+      int64_t origin[3];
+      bool crosses[3];
+      bool skip = false;
+      for (int k = 0; k < 3; ++k) {
+        const EdgeFunction& e = t.edge[k];
+        int64_t o = e.at(bx, by);
+        int64_t sa = int64_t(e.a) * 7, sb = int64_t(e.b) * 7;
+        int64_t lo = o + std::min<int64_t>(0, sa) + std::min<int64_t>(0, sb);
+        int64_t hi = o + std::max<int64_t>(0, sa) + std::max<int64_t>(0, sb);
+        if (hi < 0) {
+          skip = true;
+          break;
+        }
+        origin[k] = o;
+        crosses[k] = lo < 0;
+      }
+      if (skip) continue;
+
+      const int32_t qx0 = std::max(bx, r.x0) & ~1, qx1 = std::min(bx + 7, r.x1);
+      const int32_t qy0 = std::max(by, r.y0) & ~1, qy1 = std::min(by + 7, r.y1);
+      const bool anyCross = crosses[0] || crosses[1] || crosses[2];
+      // Edge values of the quad at (qx0, qy) in 32 bits; edges that do not cross the block hold 0.
+      I ev[3], stepX[3], stepY[3];
+      for (int k = 0; k < 3; ++k) {
+        if (crosses[k]) {
+          const EdgeFunction& e = t.edge[k];
+          int32_t base = int32_t(origin[k] + int64_t(qx0 - bx) * e.a + int64_t(qy0 - by) * e.b);
+          ev[k] = I(base, base + e.a, base + e.b, base + e.a + e.b);
+          stepX[k] = I(2 * e.a);
+          stepY[k] = I(2 * e.b);
+        } else {
+          ev[k] = I(0);
+          stepX[k] = I(0);
+          stepY[k] = I(0);
+        }
+      }
+      for (int32_t qy = qy0; qy <= qy1; qy += 2) {
+        I e0 = ev[0], e1 = ev[1], e2 = ev[2];
+        for (int32_t qx = qx0; qx <= qx1; qx += 2) {
+          unsigned mask = 15u;
+          if (anyCross) {
+            // A lane is covered when no edge value is negative.
+            mask = ~((e0 | e1 | e2) < I(0)).bits() & 15u;
+            e0 += stepX[0];
+            e1 += stepX[1];
+            e2 += stepX[2];
+          }
+          if (qx < area.x0 || qx + 1 > area.x1 || qy < area.y0 || qy + 1 > area.y1) {
+            // The quad straddles the draw's bounds (scissor, viewport, target edge).
+            if (qx < area.x0) mask &= ~0x5u;
+            if (qx + 1 > area.x1) mask &= ~0xAu;
+            if (qy < area.y0) mask &= ~0x3u;
+            if (qy + 1 > area.y1) mask &= ~0xCu;
+          }
+          if (mask) shader.shade(t, vary, qx, qy, mask, stats);
+        }
+        for (int k = 0; k < 3; ++k) ev[k] += stepY[k];
+      }
+    }
+  }
+}
+
+}  // namespace detail
+}  // namespace tessera

@@ -1,0 +1,191 @@
+#include "tessera/raster/bin.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tessera {
+
+std::vector<uint32_t> assembleTriangles(Topology topology, ProvokingVertex provoking,
+                                        IndexType indexType, const void* indices,
+                                        uint32_t count, uint32_t vertexCount) {
+  auto index = [&](uint32_t i) -> uint32_t {
+    uint32_t v;
+    switch (indexType) {
+      case IndexType::u8: v = static_cast<const uint8_t*>(indices)[i]; break;
+      case IndexType::u16: v = static_cast<const uint16_t*>(indices)[i]; break;
+      case IndexType::u32: v = static_cast<const uint32_t*>(indices)[i]; break;
+      default: v = i; break;
+    }
+    if (v >= vertexCount) {
+      throw std::invalid_argument("index " + std::to_string(i) + " is " + std::to_string(v) +
+                                  ", not below the vertex count " + std::to_string(vertexCount));
+    }
+    return v;
+  };
+  if (indexType != IndexType::none && !indices && count > 0)
+    throw std::invalid_argument("indexed draw without an index buffer");
+  std::vector<uint32_t> out;
+  const bool first = provoking == ProvokingVertex::first;
+  switch (topology) {
+    case Topology::triangleList:
+      out.reserve(count / 3 * 3);
+      for (uint32_t i = 0; i + 2 < count; i += 3) {
+        out.push_back(index(i));
+        out.push_back(index(i + 1));
+        out.push_back(index(i + 2));
+      }
+      break;
+    case Topology::triangleStrip:
+      // Vulkan's order (i, i+1+i%2, i+2-i%2) keeps vertex i first; with the last vertex
+      // provoking, GL's order (i+1, i, i+2) for odd i keeps i+2 last. Same winding either way.
+      for (uint32_t i = 0; i + 2 < count; ++i) {
+        bool odd = i & 1;
+        if (first || !odd) {
+          out.push_back(index(i));
+          out.push_back(index(i + (odd ? 2 : 1)));
+          out.push_back(index(i + (odd ? 1 : 2)));
+        } else {
+          out.push_back(index(i + 1));
+          out.push_back(index(i));
+          out.push_back(index(i + 2));
+        }
+      }
+      break;
+    case Topology::triangleFan:
+      // Vulkan: (i+1, i+2, 0); with the last vertex provoking: (0, i+1, i+2), a rotation.
+      for (uint32_t i = 0; i + 2 < count; ++i) {
+        if (first) {
+          out.push_back(index(i + 1));
+          out.push_back(index(i + 2));
+          out.push_back(index(0));
+        } else {
+          out.push_back(index(0));
+          out.push_back(index(i + 1));
+          out.push_back(index(i + 2));
+        }
+      }
+      break;
+  }
+  return out;
+}
+
+namespace {
+
+bool finite(const glm::vec4& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w);
+}
+
+struct ChunkBuilder {
+  const AssemblyParams& params;
+  const VertexStageOutput& vertices;
+  const TileGrid& grid;
+  SetupChunk& out;
+  uint32_t stride;
+  bool anyFlat;
+
+  // Sets up one post-clip triangle; `provoking` supplies flat components.
+  void emit(const ClipVertex c[3], const float* provoking, uint32_t primitiveId) {
+    WindowVertex w[3];
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec4& p = c[k].position;
+      w[k] = toWindow(p.x, p.y, p.z, p.w, params.convention, params.viewport);
+    }
+    TriangleSetup t;
+    if (!setupTriangle(params.setup, w, t)) return;
+    t.primitiveId = primitiveId;
+    t.varyings = uint32_t(out.varyings.size());
+    out.varyings.resize(out.varyings.size() + 3 * size_t(stride));
+    float* v = out.varyings.data() + t.varyings;
+    for (uint32_t k = 0; k < stride; ++k) {
+      if (anyFlat && params.interpolation[k] == Interpolation::flat) {
+        v[k] = provoking[k];
+        v[stride + k] = 0.0f;
+        v[2 * stride + k] = 0.0f;
+      } else {
+        v[k] = c[0].varyings[k];
+        v[stride + k] = c[1].varyings[k] - c[0].varyings[k];
+        v[2 * stride + k] = c[2].varyings[k] - c[0].varyings[k];
+      }
+    }
+    out.triangles.push_back(t);
+  }
+};
+
+}  // namespace
+
+void assembleChunk(const AssemblyParams& params, const VertexStageOutput& vertices,
+                   uint32_t first, uint32_t count, const TileGrid& grid, SetupChunk& out) {
+  const uint32_t stride = vertices.stride;
+  ChunkBuilder b{params, vertices, grid, out, stride,
+                 std::find(params.interpolation.begin(), params.interpolation.end(),
+                           Interpolation::flat) != params.interpolation.end()};
+  out.triangles.clear();
+  out.varyings.clear();
+  out.triangles.reserve(count);
+  out.varyings.reserve(size_t(count) * 3 * stride);
+  std::vector<float> scratch(size_t(kClipScratchVertices) * std::max<uint32_t>(stride, 1));
+  const int provokingSlot = params.provoking == ProvokingVertex::first ? 0 : 2;
+
+  for (uint32_t tri = first; tri < first + count; ++tri) {
+    const uint32_t* idx = &vertices.triangles[size_t(tri) * 3];
+    ClipVertex c[3];
+    uint32_t orCode = 0, andCode = ~0u;
+    bool ok = true;
+    for (int k = 0; k < 3; ++k) {
+      c[k].position = vertices.position[idx[k]];
+      c[k].varyings = vertices.varyings.data() + size_t(idx[k]) * stride;
+      ok = ok && finite(c[k].position);
+      uint32_t code = params.planes.outcode(c[k].position);
+      orCode |= code;
+      andCode &= code;
+    }
+    if (!ok) {  // NaN or Inf position: the triangle is dropped (a defined result)
+      ++out.dropped;
+      continue;
+    }
+    if (andCode) continue;  // all three outside one plane
+    uint32_t primitiveId = vertices.primitiveId.empty() ? tri : vertices.primitiveId[tri];
+    const float* provoking = c[provokingSlot].varyings;
+    if (!orCode) {
+      b.emit(c, provoking, primitiveId);
+      continue;
+    }
+    ++out.clipped;
+    ClipVertex poly[kMaxClippedVertices];
+    int n = clipTriangle(c, params.planes, orCode, stride, poly, scratch.data());
+    for (int k = 1; k + 1 < n; ++k) {
+      ClipVertex fan[3] = {poly[0], poly[k], poly[k + 1]};
+      b.emit(fan, provoking, primitiveId);
+    }
+  }
+
+  // Bin: count per tile, prefix sum, fill (stable, so submission order is kept).
+  const int32_t tiles = grid.count();
+  out.binOffset.assign(size_t(tiles) + 1, 0);
+  auto tileRange = [&](const TriangleSetup& t, int32_t& tx0, int32_t& ty0, int32_t& tx1,
+                       int32_t& ty1) {
+    tx0 = (t.bbox.x0 - grid.originX) / kTileSize;
+    ty0 = (t.bbox.y0 - grid.originY) / kTileSize;
+    tx1 = (t.bbox.x1 - grid.originX) / kTileSize;
+    ty1 = (t.bbox.y1 - grid.originY) / kTileSize;
+  };
+  for (const TriangleSetup& t : out.triangles) {
+    int32_t tx0, ty0, tx1, ty1;
+    tileRange(t, tx0, ty0, tx1, ty1);
+    for (int32_t ty = ty0; ty <= ty1; ++ty)
+      for (int32_t tx = tx0; tx <= tx1; ++tx) ++out.binOffset[size_t(ty * grid.tilesX + tx) + 1];
+  }
+  for (int32_t i = 0; i < tiles; ++i) out.binOffset[size_t(i) + 1] += out.binOffset[size_t(i)];
+  out.binItems.resize(out.binOffset[size_t(tiles)]);
+  std::vector<uint32_t> fill(out.binOffset.begin(), out.binOffset.end() - 1);
+  for (uint32_t i = 0; i < out.triangles.size(); ++i) {
+    int32_t tx0, ty0, tx1, ty1;
+    tileRange(out.triangles[i], tx0, ty0, tx1, ty1);
+    for (int32_t ty = ty0; ty <= ty1; ++ty)
+      for (int32_t tx = tx0; tx <= tx1; ++tx) out.binItems[fill[size_t(ty * grid.tilesX + tx)]++] = i;
+  }
+}
+
+}  // namespace tessera

@@ -1,0 +1,113 @@
+#include "tessera/raster/pipeline.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tessera::detail {
+
+DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride) {
+  const PipelineState& st = call.state;
+  if (!fb.color && !fb.depth) throw std::invalid_argument("draw: the framebuffer has no attachment");
+  int32_t w = fb.color ? fb.color->width() : fb.depth->width();
+  int32_t h = fb.color ? fb.color->height() : fb.depth->height();
+  if (fb.color && fb.depth && (fb.depth->width() != w || fb.depth->height() != h)) {
+    throw std::invalid_argument("draw: colour target " + std::to_string(w) + "x" +
+                                std::to_string(h) + " and depth target " +
+                                std::to_string(fb.depth->width()) + "x" +
+                                std::to_string(fb.depth->height()) + " differ in size");
+  }
+  if (w <= 0 || h <= 0) throw std::invalid_argument("draw: empty target");
+  const int s = st.raster.subPixelBits;
+  if (s < 1 || s > 8) {
+    throw std::invalid_argument("draw: subPixelBits must be 1..8, not " + std::to_string(s));
+  }
+  Viewport vp = st.viewport.value_or(Viewport{0, 0, float(w), float(h), 0.0f, 1.0f});
+  if (!(std::isfinite(vp.x) && std::isfinite(vp.y) && vp.width > 0 && vp.height > 0 &&
+        vp.width <= float(kMaxTargetSize) && vp.height <= float(kMaxTargetSize) &&
+        std::isfinite(vp.minDepth) && std::isfinite(vp.maxDepth))) {
+    throw std::invalid_argument("draw: invalid viewport");
+  }
+  if (std::fabs(vp.x) > float(kMaxTargetSize) || std::fabs(vp.y) > float(kMaxTargetSize)) {
+    throw std::invalid_argument("draw: viewport origin outside +-16384");
+  }
+
+  DrawPlan plan;
+  // Pixels whose centres lie inside the viewport, the scissor and the target.
+  PixelRect b;
+  b.x0 = std::max(0, int32_t(std::ceil(vp.x - 0.5f)));
+  b.y0 = std::max(0, int32_t(std::ceil(vp.y - 0.5f)));
+  b.x1 = std::min(w - 1, int32_t(std::ceil(vp.x + vp.width - 0.5f)) - 1);
+  b.y1 = std::min(h - 1, int32_t(std::ceil(vp.y + vp.height - 0.5f)) - 1);
+  if (st.scissor) {
+    const Rect& sc = *st.scissor;
+    b.x0 = std::max(b.x0, sc.x);
+    b.y0 = std::max(b.y0, sc.y);
+    b.x1 = std::min(b.x1, sc.x + sc.width - 1);
+    b.y1 = std::min(b.y1, sc.y + sc.height - 1);
+  }
+  plan.bounds = b;
+
+  plan.grid.originX = 0;
+  plan.grid.originY = 0;
+  plan.grid.tilesX = (w + kTileSize - 1) / kTileSize;
+  plan.grid.tilesY = (h + kTileSize - 1) / kTileSize;
+
+  TargetView& tv = plan.target;
+  if (fb.color) {
+    tv.color = fb.color->data();
+    tv.colorPitch = fb.color->rowPitch();
+    tv.colorBpp = bytesPerPixel(fb.color->format());
+    tv.format = fb.color->format();
+  }
+  if (fb.depth) {
+    tv.depth = fb.depth->data();
+    tv.depthPitch = size_t(fb.depth->width());
+  }
+  tv.height = h;
+  tv.flipY = st.convention == Convention::gl;
+
+  AssemblyParams& a = plan.assembly;
+  a.convention = st.convention;
+  a.viewport = vp;
+  a.planes = makeClipPlanes(st.convention, vp, GuardBand::forSubPixelBits(s));
+  a.provoking = st.raster.provokingVertex;
+  a.setup.convention = st.convention;
+  a.setup.cullMode = st.raster.cullMode;
+  a.setup.frontFace = st.raster.frontFace;
+  a.setup.subPixelBits = s;
+  a.setup.bounds = b;
+  a.interpolation.assign(stride, st.defaultInterpolation);
+  for (size_t k = 0; k < st.interpolation.size() && k < stride; ++k)
+    a.interpolation[k] = st.interpolation[k];
+
+  ShadeState& sh = plan.shade;
+  sh.depth = st.depth;
+  sh.blend = st.blend;
+  sh.minDepth = std::min(vp.minDepth, vp.maxDepth);
+  sh.maxDepth = std::max(vp.minDepth, vp.maxDepth);
+  sh.stride = stride;
+  sh.noPerspective.assign(stride, 0);
+  for (uint32_t k = 0; k < stride; ++k) {
+    if (a.interpolation[k] == Interpolation::noperspective) {
+      sh.noPerspective[k] = 1;
+      sh.anyNoPerspective = true;
+    }
+  }
+  return plan;
+}
+
+std::vector<SetupChunk> assembleAndBin(const DrawPlan& plan, const VertexStageOutput& vertices) {
+  const uint32_t triangles = uint32_t(vertices.triangles.size() / 3);
+  const size_t chunkCount = (size_t(triangles) + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
+  std::vector<SetupChunk> chunks(chunkCount);
+  if (plan.bounds.empty()) return {};
+  parallelFor(chunkCount, [&](size_t c) {
+    uint32_t first = uint32_t(c) * kTrianglesPerChunk;
+    uint32_t count = std::min(kTrianglesPerChunk, triangles - first);
+    assembleChunk(plan.assembly, vertices, first, count, plan.grid, chunks[c]);
+  });
+  return chunks;
+}
+
+}  // namespace tessera::detail

@@ -1,0 +1,73 @@
+#include "tessera/shading/exactmath.h"
+
+#include <bit>
+#include <cstdint>
+#include <limits>
+
+namespace tessera::exact {
+namespace {
+
+constexpr double kLn2 = 0.69314718055994530942;
+constexpr double kInvLn2 = 1.44269504088896340736;
+
+// Splits a positive finite x into m * 2^e with m in [sqrt(1/2), sqrt(2)), by bit manipulation.
+void split(double x, double& m, int& e) {
+  uint64_t bits = std::bit_cast<uint64_t>(x);
+  int exponent = int((bits >> 52) & 0x7ff);
+  int bias = 0;
+  if (exponent == 0) {  // subnormal: scale into the normal range first (exact)
+    x *= 18014398509481984.0;  // 2^54
+    bits = std::bit_cast<uint64_t>(x);
+    exponent = int((bits >> 52) & 0x7ff);
+    bias = 54;
+  }
+  e = exponent - 1023 - bias;
+  m = std::bit_cast<double>((bits & 0x000fffffffffffffull) | 0x3ff0000000000000ull);  // [1, 2)
+  if (m > 1.41421356237309504880) {
+    m *= 0.5;
+    e += 1;
+  }
+}
+
+}  // namespace
+
+double log2(double x) {
+  if (x != x || x < 0.0) return std::numeric_limits<double>::quiet_NaN();
+  if (x == 0.0) return -std::numeric_limits<double>::infinity();
+  if (x == std::numeric_limits<double>::infinity()) return x;
+  double m;
+  int e;
+  split(x, m, e);
+  // ln(m) = 2 atanh(t), t = (m - 1) / (m + 1), |t| <= 0.1716: the odd series converges fast.
+  double t = (m - 1.0) / (m + 1.0);
+  double t2 = t * t;
+  double sum = 0.0;
+  for (int k = 23; k >= 1; k -= 2) sum = sum * t2 + 1.0 / double(k);
+  return double(e) + 2.0 * t * sum * kInvLn2;
+}
+
+double exp2(double x) {
+  if (x != x) return x;
+  if (x >= 1024.0) return std::numeric_limits<double>::infinity();
+  if (x <= -1075.0) return 0.0;
+  // x = n + f with f in [-0.5, 0.5]; 2^f = e^(f ln 2) by its Taylor series.
+  double n = double(int64_t(x < 0.0 ? x - 0.5 : x + 0.5));
+  double r = (x - n) * kLn2;
+  double sum = 1.0;
+  for (int k = 20; k >= 1; --k) sum = 1.0 + sum * r / double(k);
+  // Scale by 2^n in two exact steps so that subnormal results stay right.
+  int ni = int(n);
+  int half = ni / 2;
+  double s1 = std::bit_cast<double>(uint64_t(int64_t(half) + 1023) << 52);
+  double s2 = std::bit_cast<double>(uint64_t(int64_t(ni - half) + 1023) << 52);
+  return sum * s1 * s2;
+}
+
+double pow(double x, double y) {
+  if (y == 0.0) return 1.0;
+  if (x == 0.0) return y > 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  if (x == 1.0) return 1.0;
+  return exp2(y * log2(x));
+}
+
+}  // namespace tessera::exact

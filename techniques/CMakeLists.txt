@@ -1,0 +1,1 @@
+# techniques/: the course's techniques as functors (later issues).

@@ -1,0 +1,21 @@
+# tests/ mirrors the source tree. Three kinds (see docs/testing.md): unit tests of one stage,
+# image tests against an independent reference (analytic, llvmpipe), and benchmarks (tests/bench,
+# never timed assertions).
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# tessera_test(NAME src...): one GoogleTest executable, registered with CTest.
+function(tessera_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE tessera_raster tessera_shading GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TESSERA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(dir raster shading scenes glref bench install)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
