@@ -79,14 +79,34 @@ bool setupTriangle(const SetupParams& p, const WindowVertex v[3], TriangleSetup&
   t.edge[1] = makeEdge(X[i2], Y[i2], X[0], Y[0], s);
   t.edge[2] = makeEdge(X[0], Y[0], X[i1], Y[i1], s);
 
-  // Interpolation planes from the snapped positions, in double, rounded once to float.
-  double inv = double(one) / double(area);  // area is in fixed-point units squared
-  t.x0 = float(X[0]) / scale;
-  t.y0 = float(Y[0]) / scale;
-  t.l1x = float(double(int64_t(Y[2]) - Y[0]) * inv);
-  t.l1y = float(-double(int64_t(X[2]) - X[0]) * inv);
-  t.l2x = float(-double(int64_t(Y[1]) - Y[0]) * inv);
-  t.l2y = float(double(int64_t(X[1]) - X[0]) * inv);
+  // Interpolation planes. Coverage uses the snapped vertices, but the barycentrics come from the
+  // unsnapped float positions (as llvmpipe's setup does): snapping moves a vertex by up to 1/512
+  // pixel, which would shift every interpolated value by that much of its gradient. A triangle so
+  // small that its float orientation disagrees with the snapped one falls back to the snapped
+  // positions.
+  double fx0 = v[0].x, fy0 = v[0].y;
+  double ex1 = double(v[1].x) - fx0, ey1 = double(v[1].y) - fy0;
+  double ex2 = double(v[2].x) - fx0, ey2 = double(v[2].y) - fy0;
+  double det = ex1 * ey2 - ex2 * ey1;
+  if (!(det * double(area) > 0.0)) {
+    fx0 = double(X[0]) / scale;
+    fy0 = double(Y[0]) / scale;
+    ex1 = double(int64_t(X[1]) - X[0]) / scale;
+    ey1 = double(int64_t(Y[1]) - Y[0]) / scale;
+    ex2 = double(int64_t(X[2]) - X[0]) / scale;
+    ey2 = double(int64_t(Y[2]) - Y[0]) / scale;
+    det = ex1 * ey2 - ex2 * ey1;
+  }
+  const double l1x = ey2 / det, l1y = -ex2 / det, l2x = -ey1 / det, l2y = ex1 / det;
+  t.refX = bb.x0;
+  t.refY = bb.y0;
+  const double rx = double(bb.x0) + 0.5 - fx0, ry = double(bb.y0) + 0.5 - fy0;
+  t.l1r = float(l1x * rx + l1y * ry);
+  t.l2r = float(l2x * rx + l2y * ry);
+  t.l1x = float(l1x);
+  t.l1y = float(l1y);
+  t.l2x = float(l2x);
+  t.l2y = float(l2y);
   t.z0 = v[0].z;
   t.dz1 = v[1].z - v[0].z;
   t.dz2 = v[2].z - v[0].z;

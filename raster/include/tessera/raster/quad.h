@@ -103,12 +103,11 @@ class QuadShader {
   void shade(const TriangleSetup& t, const float* vary, int32_t qx, int32_t qy, unsigned mask,
              DrawStats& stats) {
     const unsigned covered = mask;
-    // Lane pixel centres relative to vertex 0 (exact in float: both are multiples of 2^-8 within
-    // +-2^15).
-    const T dx = T(float(qx) + 0.5f - t.x0) + T(0.0f, 1.0f, 0.0f, 1.0f);
-    const T dy = T(float(qy) + 0.5f - t.y0) + T(0.0f, 0.0f, 1.0f, 1.0f);
-    const T l1 = T(t.l1x) * dx + T(t.l1y) * dy;
-    const T l2 = T(t.l2x) * dx + T(t.l2y) * dy;
+    // Lane pixels relative to the triangle's reference pixel (small integers: exact).
+    const T dx = T(float(qx - t.refX)) + T(0.0f, 1.0f, 0.0f, 1.0f);
+    const T dy = T(float(qy - t.refY)) + T(0.0f, 0.0f, 1.0f, 1.0f);
+    const T l1 = T(t.l1r) + T(t.l1x) * dx + T(t.l1y) * dy;
+    const T l2 = T(t.l2r) + T(t.l2x) * dx + T(t.l2y) * dy;
     T z = T(t.z0) + l1 * T(t.dz1) + l2 * T(t.dz2);
     z = min(max(z, T(st_.minDepth)), T(st_.maxDepth));
 

@@ -65,9 +65,13 @@ struct EdgeFunction {
 struct TriangleSetup {
   EdgeFunction edge[3];
   PixelRect bbox;  // covered pixels lie inside; already intersected with SetupParams::bounds
-  // Screen-space barycentrics of vertices 1 and 2 relative to vertex 0:
-  //   l1 = l1x * (x - x0) + l1y * (y - y0), l2 likewise, at pixel centres (x, y).
-  float x0, y0;
+  // Screen-space barycentrics of vertices 1 and 2 at pixel centre (x + 1/2, y + 1/2):
+  //   l1 = l1r + l1x * (x - refX) + l1y * (y - refY), l2 likewise.
+  // The reference pixel is the bounding box's first pixel, not a vertex: clipped triangles reach
+  // far outside the viewport, and measuring from a vertex 30000 pixels away would cost the
+  // barycentrics float precision.
+  int32_t refX, refY;
+  float l1r, l2r;
   float l1x, l1y, l2x, l2y;
   float z0, dz1, dz2;   // window depth: z = z0 + l1 dz1 + l2 dz2 (screen-linear)
   float q0, q1, q2;     // 1 / w at the vertices (perspective correction)

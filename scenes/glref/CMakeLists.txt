@@ -1,0 +1,31 @@
+# scenes/glref/: tessera_glref, the GPU oracle. The machine's OpenGL (Mesa llvmpipe) on EGL's
+# surfaceless platform, no display. Only libEGL is linked: every GL entry point is resolved with
+# eglGetProcAddress, so there is no libGL/libOpenGL dependency. GL types and enums come from
+# <GL/glcorearb.h> (Debian: libgl-dev), EGL's from libegl-dev.
+find_package(OpenGL COMPONENTS EGL)
+if(TARGET OpenGL::EGL)
+  set(_tessera_egl OpenGL::EGL)
+else()
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(EGL IMPORTED_TARGET egl)
+  endif()
+  if(NOT TARGET PkgConfig::EGL)
+    message(FATAL_ERROR "tessera_glref needs EGL (Debian: libegl-dev, libgl-dev); "
+      "or configure with -DTESSERA_GLREF=OFF")
+  endif()
+  set(_tessera_egl PkgConfig::EGL)
+endif()
+
+add_library(tessera_glref STATIC
+  src/glref.cpp
+)
+add_library(tessera::glref ALIAS tessera_glref)
+target_include_directories(tessera_glref PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# EGL is public: the header includes <GL/glcorearb.h>, and a static library's users link libEGL.
+target_link_libraries(tessera_glref PUBLIC ${_tessera_egl} tessera_flags)
+set_target_properties(tessera_glref PROPERTIES EXPORT_NAME glref OUTPUT_NAME tessera_glref)
+install(TARGETS tessera_glref EXPORT tesseraTargets)
+install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
