@@ -143,6 +143,10 @@ void main() { color = textureLod(tex, gl_FragCoord.xy / 4.0, lod); }
 // watertightness says each such pixel belongs to exactly one of the two: never 0.
 TEST(GlRef, R32uiPrimitiveIds) {
   TESSERA_GLREF_CONTEXT(ctx);
+  // Seen with Mesa 22.3 softpipe (GALLIUM_DRIVER=softpipe): a fragment shader that reads
+  // gl_PrimitiveID with no geometry shader writes nothing. A driver bug, not the harness's.
+  if (ctx->renderer().find("softpipe") != std::string::npos)
+    GTEST_SKIP() << "softpipe drops fragments that read gl_PrimitiveID without a geometry shader";
   const unsigned fb = ctx->framebuffer(8, 8, ColorFormat::r32ui, false);
   const unsigned prog = ctx->program(kPositionVS, R"(#version 330 core
 out uint id;
@@ -164,9 +168,11 @@ void main() { id = uint(gl_PrimitiveID + 1); }
     const int y = 7 - row;  // GL window row
     for (int x = 0; x < 8; ++x) {
       const uint32_t id = ids[size_t(row * 8 + x)];
-      if (x > y) EXPECT_EQ(id, 1u) << "x " << x << " y " << y;
-      if (x < y) EXPECT_EQ(id, 2u) << "x " << x << " y " << y;
-      if (x == y) {
+      if (x > y) {
+        EXPECT_EQ(id, 1u) << "x " << x << " y " << y;
+      } else if (x < y) {
+        EXPECT_EQ(id, 2u) << "x " << x << " y " << y;
+      } else {
         EXPECT_TRUE(id == 1u || id == 2u) << "diagonal pixel " << x << " has id " << id;
         diagonal += char('0' + id);
       }

@@ -128,7 +128,9 @@ TEST_P(Watertight, FanOfSliversCoversEveryPixelOnce) {
         ASSERT_EQ(k, 1.0f) << "hole at " << x << "," << y;
         ++inner;
       }
-      if (r > 60.5) ASSERT_EQ(k, 0.0f);
+      if (r > 60.5) {
+        ASSERT_EQ(k, 0.0f);
+      }
     }
   EXPECT_GT(inner, 10000);
 }

@@ -22,8 +22,10 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 
+#include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
 #include "tessera/shading/lanes.h"
@@ -56,6 +58,36 @@ struct Fragment {
   /// Lanes discarded so far.
   qbool killed = false;
 };
+
+/// Runs a fragment functor on one pixel, as a unit test would: `in` are the varyings at the pixel,
+/// `ddx`/`ddy` their screen-space derivatives. The functor sees a quad whose lane 0 is the pixel
+/// and whose other lanes are the linear extrapolations in + ddx, in + ddy, in + ddx + ddy (helper
+/// lanes), so every derivative it takes, of any expression, works as it would on a GPU.
+/// Returns the fragment (lane 0 is the pixel's result). Uses the scalar reference lanes.
+template <template <class> class V, class FS>
+Fragment<scalar::qfloat> shadePixel(const FS& fs, const V<float>& in, const V<float>& ddx,
+                                    const V<float>& ddy, glm::vec2 fragCoord = {0.5f, 0.5f},
+                                    float depth = 0.5f) {
+  using T = scalar::qfloat;
+  static_assert(sizeof(V<T>) == 4 * sizeof(V<float>), "varyings must hold floats only");
+  constexpr size_t n = sizeof(V<float>) / sizeof(float);
+  float a[n], dx[n], dy[n];
+  std::memcpy(a, &in, sizeof a);
+  std::memcpy(dx, &ddx, sizeof dx);
+  std::memcpy(dy, &ddy, sizeof dy);
+  T lanes[n];
+  for (size_t k = 0; k < n; ++k)
+    lanes[k] = T(a[k], a[k] + dx[k], a[k] + dy[k], a[k] + dx[k] + dy[k]);
+  V<T> quad;
+  std::memcpy(static_cast<void*>(&quad), lanes, sizeof quad);
+  Fragment<T> frag;
+  frag.gl_FragCoord = glm::vec<4, T>(T(fragCoord.x, fragCoord.x + 1, fragCoord.x, fragCoord.x + 1),
+                                     T(fragCoord.y, fragCoord.y, fragCoord.y + 1, fragCoord.y + 1),
+                                     T(depth), T(1.0f));
+  frag.gl_HelperInvocation = qbool_for<T>::fromBits(0xE);
+  fs(quad, frag);
+  return frag;
+}
 
 namespace detail {
 template <class FS>

@@ -1,0 +1,143 @@
+// Determinism: identical bytes for every thread count, for the SIMD and scalar lanes, from run to
+// run, and with a pixel trace attached.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "shaders.h"
+
+using namespace tessera;
+using namespace tessera::test;
+
+namespace {
+
+// A scene that exercises everything order-sensitive: 4000 overlapping, alpha-blended,
+// perspective triangles over many tiles, some crossing the near plane, some far outside.
+std::vector<TestVertex> busyScene() {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<float> u(-1.2f, 1.2f), wv(0.3f, 4.0f), c(0.0f, 1.0f);
+  std::vector<TestVertex> v;
+  for (int i = 0; i < 4000; ++i) {
+    glm::vec2 centre(u(rng), u(rng));
+    float size = (i % 50 == 0) ? 3.0f : 0.08f;
+    for (int k = 0; k < 3; ++k) {
+      float w = wv(rng);
+      glm::vec2 p = centre + size * glm::vec2(u(rng), u(rng));
+      float z = (i % 97 == 0 && k == 0) ? -0.5f * w : c(rng) * w;  // some cross the near plane
+      v.push_back({glm::vec4(p * w, z, w), glm::vec4(c(rng), c(rng), c(rng), 0.3f + 0.5f * c(rng))});
+    }
+  }
+  return v;
+}
+
+std::vector<uint8_t> render(Format f, bool depthTest, int threads, bool simd) {
+  setThreadCount(threads);
+  setSimdEnabled(simd);
+  ColorTarget color(333, 257, f);  // odd sizes: partial quads and tiles at the edges
+  DepthTarget depth(333, 257);
+  color.clear(glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
+  depth.clear(1.0f);
+  PipelineState st;
+  st.blend.enable = true;
+  st.blend.srcColorFactor = BlendFactor::srcAlpha;
+  st.blend.dstColorFactor = BlendFactor::oneMinusSrcAlpha;
+  st.depth = {depthTest, depthTest, CompareOp::lessOrEqual};
+  drawList(busyScene(), st, Framebuffer{&color, &depth});
+  std::vector<uint8_t> bytes(color.data(), color.data() + color.sizeBytes());
+  const uint8_t* d = reinterpret_cast<const uint8_t*>(depth.data());
+  bytes.insert(bytes.end(), d, d + size_t(333) * 257 * 4);
+  setThreadCount(0);
+  setSimdEnabled(true);
+  return bytes;
+}
+
+}  // namespace
+
+TEST(Determinism, SameBytesForEveryThreadCountAndLaneType) {
+  for (Format f : {Format::rgba8Srgb, Format::rgba16Float, Format::rgba32Float}) {
+    for (bool depthTest : {false, true}) {
+      std::vector<uint8_t> ref = render(f, depthTest, 1, false);
+      for (int threads : {1, 2, 8}) {
+        for (bool simd : {true, false}) {
+          if (threads == 1 && !simd) continue;
+          EXPECT_TRUE(render(f, depthTest, threads, simd) == ref)
+              << formatName(f) << " depth " << depthTest << " threads " << threads << " simd "
+              << simd;
+        }
+      }
+      EXPECT_TRUE(render(f, depthTest, 2, true) == ref) << "repeat run";
+    }
+  }
+}
+
+TEST(Determinism, SceneIsNotTrivial) {
+  // Guard against a determinism test that passes because nothing was drawn.
+  std::vector<uint8_t> a = render(Format::rgba8Unorm, false, 2, true);
+  std::set<uint32_t> colours;
+  for (size_t i = 0; i + 3 < size_t(333) * 257 * 4; i += 4)
+    colours.insert(uint32_t(a[i]) | uint32_t(a[i + 1]) << 8 | uint32_t(a[i + 2]) << 16);
+  EXPECT_GT(colours.size(), 10000u);
+}
+
+TEST(Trace, TracedRenderWritesTheSameBytesAndRecordsEveryFragment) {
+  std::vector<TestVertex> v = busyScene();
+  const int w = 333, h = 257;
+  PipelineState st;
+  st.blend.enable = true;
+  st.blend.srcColorFactor = BlendFactor::srcAlpha;
+  st.blend.dstColorFactor = BlendFactor::oneMinusSrcAlpha;
+  st.depth = {true, true, CompareOp::less};
+  for (Convention conv : {Convention::vulkan, Convention::gl}) {
+    st.convention = conv;
+    DrawCall call;
+    call.state = st;
+    call.vertexCount = uint32_t(v.size());
+    ColorTarget a(w, h, Format::rgba8Unorm), b(w, h, Format::rgba8Unorm);
+    DepthTarget da(w, h), db(w, h);
+    draw(call, Framebuffer{&a, &da}, PassVS{v.data()}, ColorFS{});
+    PixelTrace trace;
+    trace.x = 170;
+    trace.y = 101;
+    drawTraced(call, Framebuffer{&b, &db}, PassVS{v.data()}, ColorFS{}, trace);
+    ASSERT_EQ(std::vector<uint8_t>(a.data(), a.data() + a.sizeBytes()),
+              std::vector<uint8_t>(b.data(), b.data() + b.sizeBytes()));
+
+    // The trace lists exactly the triangles that cover the pixel, in submission order: count
+    // them independently with additive blending of one triangle at a time.
+    std::vector<uint32_t> expected;
+    for (uint32_t tri = 0; tri < v.size() / 3; ++tri) {
+      ColorTarget one(w, h, Format::rgba32Float);
+      one.clear(glm::vec4(0.0f));
+      PipelineState s1;
+      s1.convention = conv;
+      s1.blend = additive();
+      std::vector<TestVertex> t(v.begin() + tri * 3, v.begin() + tri * 3 + 3);
+      drawList(t, s1, Framebuffer{&one, nullptr}, ConstFS{});
+      if (one.read(170, 101).x != 0.0f) expected.push_back(tri);
+    }
+    std::vector<uint32_t> got;
+    for (const FragmentRecord& r : trace.fragments) got.push_back(r.primitiveId);
+    EXPECT_EQ(got, expected);
+    ASSERT_GE(expected.size(), 3u) << "pick a busier pixel";
+    // The last fragment that passed the depth test wrote the pixel's final colour.
+    const FragmentRecord* last = nullptr;
+    for (const FragmentRecord& r : trace.fragments)
+      if (r.written) last = &r;
+    ASSERT_NE(last, nullptr);
+    EXPECT_EQ(last->varyings.size(), 4u);
+    EXPECT_EQ(last->color, glm::vec4(last->varyings[0], last->varyings[1], last->varyings[2],
+                                     last->varyings[3]));
+    // Every record's lane lies in its quad and matches the pixel.
+    for (const FragmentRecord& r : trace.fragments) {
+      int wx = r.quadX + (r.lane & 1), wy = r.quadY + (r.lane >> 1);
+      EXPECT_EQ(wx, 170);
+      EXPECT_EQ(conv == Convention::gl ? h - 1 - wy : wy, 101);
+      EXPECT_TRUE((r.coverageMask >> r.lane) & 1u);
+      if (!r.depthPassed) {
+        EXPECT_FALSE(r.written);
+        EXPECT_FALSE(r.depth < r.storedDepth);
+      }
+    }
+  }
+}
