@@ -3,6 +3,9 @@
 add_library(tessera_shading STATIC
   src/color.cpp
   src/exactmath.cpp
+  src/image_io.cpp
+  src/sampler.cpp
+  src/texture.cpp
 )
 add_library(tessera::shading ALIAS tessera_shading)
 target_include_directories(tessera_shading PUBLIC

@@ -1,21 +1,33 @@
 // Tests of tessera::glref, the OpenGL (llvmpipe) reference harness: coverage and row order of the
 // read-back, explicit mip upload, integer targets, timing. Each test skips, with the reason, when
 // no OpenGL context can be had through EGL (no Mesa, no EGL vendor library).
-#include "tessera/glref/glref.h"
-
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "tessera/glref/glref.h"
+
+// Under AddressSanitizer (TESSERA_SANITIZE=address), LeakSanitizer reports ~56 bytes per EGL
+// display initialisation, allocated inside Mesa's driver, which is unloaded by exit so the frames
+// are "<unknown module>" and no suppression can name them. Leak checking is off for this binary
+// only; ASAN_OPTIONS in the environment still overrides.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TESSERA_GLREF_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(TESSERA_GLREF_ASAN)
+extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
+#endif
+
 namespace tessera::glref {
 namespace {
 
-#define TESSERA_GLREF_CONTEXT(ctx)                                       \
-  std::string why_;                                                      \
-  auto ctx = Context::create(&why_);                                     \
+#define TESSERA_GLREF_CONTEXT(ctx)   \
+  std::string why_;                  \
+  auto ctx = Context::create(&why_); \
   if (!ctx) GTEST_SKIP() << "no OpenGL context through EGL: " << why_;
 
 const char* kPositionVS = R"(#version 330 core
@@ -47,7 +59,7 @@ MeshDesc positions2D(const std::vector<float>& xy) {
   return d;
 }
 
-TEST(GlRef, RendererIsReported) {
+TEST(glref, RendererIsReported) {
   TESSERA_GLREF_CONTEXT(ctx);
   const std::string renderer = ctx->renderer();
   std::printf("GL_RENDERER = %s\nGL_VERSION = %s (context %d.%d)\n", renderer.c_str(),
@@ -62,7 +74,7 @@ TEST(GlRef, RendererIsReported) {
 // centre (x + 0.5, y + 0.5) lies on an edge (the diagonal would need 6y - 4x = 19), so coverage is
 // the same under every tie rule; the triangle lies in the top half of the picture only, so the
 // expected picture also proves that row 0 of the read-back is the top.
-TEST(GlRef, TriangleCoverageAndTopRowFirst) {
+TEST(glref, TriangleCoverageAndTopRowFirst) {
   TESSERA_GLREF_CONTEXT(ctx);
   const unsigned fb = ctx->framebuffer(8, 8, ColorFormat::rgba8, false);
   const unsigned prog = ctx->program(kPositionVS, kWhiteFS);
@@ -101,7 +113,7 @@ TEST(GlRef, TriangleCoverageAndTopRowFirst) {
 
 // Two mip levels with different content; textureLod picks the level, so level 1 reads back only
 // if the explicit upload of level 1 (and GL_TEXTURE_MAX_LEVEL = 1) worked.
-TEST(GlRef, ExplicitMipLevelsAreSampledWithTextureLod) {
+TEST(glref, ExplicitMipLevelsAreSampledWithTextureLod) {
   TESSERA_GLREF_CONTEXT(ctx);
   std::vector<uint8_t> level0(4 * 4 * 4), level1(2 * 2 * 4);
   for (size_t i = 0; i < level0.size(); i += 4) {
@@ -141,7 +153,7 @@ void main() { color = textureLod(tex, gl_FragCoord.xy / 4.0, lod); }
 // gl_PrimitiveID + 1 of an indexed two-triangle quad into an r32ui target. Off the diagonal the
 // id is known; on it (pixel centres exactly on the shared edge) the tie rule decides, but
 // watertightness says each such pixel belongs to exactly one of the two: never 0.
-TEST(GlRef, R32uiPrimitiveIds) {
+TEST(glref, R32uiPrimitiveIds) {
   TESSERA_GLREF_CONTEXT(ctx);
   // Seen with Mesa 22.3 softpipe (GALLIUM_DRIVER=softpipe): a fragment shader that reads
   // gl_PrimitiveID with no geometry shader writes nothing. A driver bug, not the harness's.
@@ -183,7 +195,7 @@ void main() { id = uint(gl_PrimitiveID + 1); }
 
 // A depth-tested draw: the nearer of two overlapping triangles wins whichever comes first, and
 // readDepth returns window depth top row first.
-TEST(GlRef, DepthTestAndReadDepth) {
+TEST(glref, DepthTestAndReadDepth) {
   TESSERA_GLREF_CONTEXT(ctx);
   const unsigned fb = ctx->framebuffer(4, 4, ColorFormat::rgba32f, true);
   const unsigned prog = ctx->program(R"(#version 330 core
@@ -227,7 +239,7 @@ void main() { color = tint; }
 
 // An srgb8Alpha8 target stores the encoding of the linear clear colour (GL_FRAMEBUFFER_SRGB is
 // on), and readRGBA8 returns the stored codes: linear 0.5 is sRGB code 188.
-TEST(GlRef, SrgbTargetStoresEncodedValues) {
+TEST(glref, SrgbTargetStoresEncodedValues) {
   TESSERA_GLREF_CONTEXT(ctx);
   const unsigned fb = ctx->framebuffer(2, 2, ColorFormat::srgb8Alpha8, false);
   const float half[4] = {0.5f, 0.5f, 0.5f, 0.5f};
@@ -237,7 +249,42 @@ TEST(GlRef, SrgbTargetStoresEncodedValues) {
   EXPECT_NEAR(px[3], 128, 1);  // alpha is linear
 }
 
-TEST(GlRef, CompileErrorsThrowWithTheStage) {
+// One texel per face, a different colour each: a direction along each axis reads its face, in the
+// order +X, -X, +Y, -Y, +Z, -Z.
+TEST(glref, CubeFacesInOrder) {
+  TESSERA_GLREF_CONTEXT(ctx);
+  std::vector<std::vector<uint8_t>> texels(6);
+  std::vector<std::vector<TextureLevel>> faces(6);
+  for (int f = 0; f < 6; ++f) {
+    texels[size_t(f)] = {uint8_t(40 * (f + 1)), uint8_t(f), 0, 255};
+    faces[size_t(f)] = {TextureLevel{1, 1, texels[size_t(f)].data()}};
+  }
+  SamplerDesc s;
+  s.minFilter = GL_NEAREST;
+  s.magFilter = GL_NEAREST;
+  const unsigned cube = ctx->textureCube(faces, GL_RGBA8, s);
+  const unsigned prog = ctx->program(kPositionVS, R"(#version 330 core
+uniform samplerCube tex;
+uniform vec3 dir;
+out vec4 color;
+void main() { color = texture(tex, dir); }
+)");
+  const unsigned fb = ctx->framebuffer(2, 2, ColorFormat::rgba8, false);
+  const std::vector<float> xy = {-1, -1, 3, -1, -1, 3};
+  const unsigned tri = ctx->mesh(positions2D(xy));
+  ctx->bindTexture(0, cube, true);
+  ctx->setUniform(prog, "tex", 0);
+  const float dirs[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int f = 0; f < 6; ++f) {
+    ctx->setUniformVec3(prog, "dir", dirs[f]);
+    ctx->draw(fb, prog, tri, DrawState{});
+    const std::vector<uint8_t> px = ctx->readRGBA8(fb);
+    EXPECT_EQ(px[0], 40 * (f + 1)) << "face " << f;
+    EXPECT_EQ(px[1], f) << "face " << f;
+  }
+}
+
+TEST(glref, CompileErrorsThrowWithTheStage) {
   TESSERA_GLREF_CONTEXT(ctx);
   try {
     ctx->program(kPositionVS, "#version 330 core\nvoid main() { undefined_thing = 1; }\n");
@@ -251,7 +298,7 @@ TEST(GlRef, CompileErrorsThrowWithTheStage) {
 }
 
 // The surfaceless display is one per process; destroying one Context must leave another working.
-TEST(GlRef, TwoContextsCoexist) {
+TEST(glref, TwoContextsCoexist) {
   TESSERA_GLREF_CONTEXT(a);
   auto b = Context::create();
   ASSERT_TRUE(b);
@@ -266,7 +313,7 @@ TEST(GlRef, TwoContextsCoexist) {
   EXPECT_EQ(a->readRGBA8(fbA)[0], 0);
 }
 
-TEST(GlRef, TimeFramesReturnsOnePositiveTimePerRepeat) {
+TEST(glref, TimeFramesReturnsOnePositiveTimePerRepeat) {
   TESSERA_GLREF_CONTEXT(ctx);
   const unsigned fb = ctx->framebuffer(64, 64, ColorFormat::rgba8, false);
   const unsigned prog = ctx->program(kPositionVS, kWhiteFS);

@@ -18,82 +18,82 @@ namespace {
 
 // Every GL function the harness calls, all of them OpenGL 3.3 core, resolved with
 // eglGetProcAddress (EGL 1.5 / EGL_KHR_get_all_proc_addresses return core functions too).
-#define TESSERA_GLREF_FUNCTIONS(X)                                \
-  X(PFNGLGETERRORPROC, glGetError)                                \
-  X(PFNGLGETSTRINGPROC, glGetString)                              \
-  X(PFNGLGETSTRINGIPROC, glGetStringi)                            \
-  X(PFNGLGETINTEGERVPROC, glGetIntegerv)                          \
-  X(PFNGLFINISHPROC, glFinish)                                    \
-  X(PFNGLENABLEPROC, glEnable)                                    \
-  X(PFNGLDISABLEPROC, glDisable)                                  \
-  X(PFNGLPIXELSTOREIPROC, glPixelStorei)                          \
-  X(PFNGLCREATESHADERPROC, glCreateShader)                        \
-  X(PFNGLSHADERSOURCEPROC, glShaderSource)                        \
-  X(PFNGLCOMPILESHADERPROC, glCompileShader)                      \
-  X(PFNGLGETSHADERIVPROC, glGetShaderiv)                          \
-  X(PFNGLGETSHADERINFOLOGPROC, glGetShaderInfoLog)                \
-  X(PFNGLDELETESHADERPROC, glDeleteShader)                        \
-  X(PFNGLCREATEPROGRAMPROC, glCreateProgram)                      \
-  X(PFNGLATTACHSHADERPROC, glAttachShader)                        \
-  X(PFNGLDETACHSHADERPROC, glDetachShader)                        \
-  X(PFNGLLINKPROGRAMPROC, glLinkProgram)                          \
-  X(PFNGLGETPROGRAMIVPROC, glGetProgramiv)                        \
-  X(PFNGLGETPROGRAMINFOLOGPROC, glGetProgramInfoLog)              \
-  X(PFNGLDELETEPROGRAMPROC, glDeleteProgram)                      \
-  X(PFNGLUSEPROGRAMPROC, glUseProgram)                            \
-  X(PFNGLGETUNIFORMLOCATIONPROC, glGetUniformLocation)            \
-  X(PFNGLUNIFORM1FPROC, glUniform1f)                              \
-  X(PFNGLUNIFORM1IPROC, glUniform1i)                              \
-  X(PFNGLUNIFORM1UIPROC, glUniform1ui)                            \
-  X(PFNGLUNIFORM2FVPROC, glUniform2fv)                            \
-  X(PFNGLUNIFORM3FVPROC, glUniform3fv)                            \
-  X(PFNGLUNIFORM4FVPROC, glUniform4fv)                            \
-  X(PFNGLUNIFORM4IVPROC, glUniform4iv)                            \
-  X(PFNGLUNIFORMMATRIX3FVPROC, glUniformMatrix3fv)                \
-  X(PFNGLUNIFORMMATRIX4FVPROC, glUniformMatrix4fv)                \
-  X(PFNGLGENVERTEXARRAYSPROC, glGenVertexArrays)                  \
-  X(PFNGLBINDVERTEXARRAYPROC, glBindVertexArray)                  \
-  X(PFNGLDELETEVERTEXARRAYSPROC, glDeleteVertexArrays)            \
-  X(PFNGLGENBUFFERSPROC, glGenBuffers)                            \
-  X(PFNGLBINDBUFFERPROC, glBindBuffer)                            \
-  X(PFNGLBUFFERDATAPROC, glBufferData)                            \
-  X(PFNGLDELETEBUFFERSPROC, glDeleteBuffers)                      \
-  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, glEnableVertexAttribArray)  \
-  X(PFNGLVERTEXATTRIBPOINTERPROC, glVertexAttribPointer)          \
-  X(PFNGLVERTEXATTRIBIPOINTERPROC, glVertexAttribIPointer)        \
-  X(PFNGLGENTEXTURESPROC, glGenTextures)                          \
-  X(PFNGLBINDTEXTUREPROC, glBindTexture)                          \
-  X(PFNGLDELETETEXTURESPROC, glDeleteTextures)                    \
-  X(PFNGLACTIVETEXTUREPROC, glActiveTexture)                      \
-  X(PFNGLTEXIMAGE2DPROC, glTexImage2D)                            \
-  X(PFNGLTEXPARAMETERIPROC, glTexParameteri)                      \
-  X(PFNGLTEXPARAMETERFPROC, glTexParameterf)                      \
-  X(PFNGLTEXPARAMETERFVPROC, glTexParameterfv)                    \
-  X(PFNGLGENFRAMEBUFFERSPROC, glGenFramebuffers)                  \
-  X(PFNGLBINDFRAMEBUFFERPROC, glBindFramebuffer)                  \
-  X(PFNGLDELETEFRAMEBUFFERSPROC, glDeleteFramebuffers)            \
-  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, glFramebufferRenderbuffer)  \
-  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, glCheckFramebufferStatus)    \
-  X(PFNGLGENRENDERBUFFERSPROC, glGenRenderbuffers)                \
-  X(PFNGLBINDRENDERBUFFERPROC, glBindRenderbuffer)                \
-  X(PFNGLRENDERBUFFERSTORAGEPROC, glRenderbufferStorage)          \
-  X(PFNGLDELETERENDERBUFFERSPROC, glDeleteRenderbuffers)          \
-  X(PFNGLDRAWBUFFERSPROC, glDrawBuffers)                          \
-  X(PFNGLREADBUFFERPROC, glReadBuffer)                            \
-  X(PFNGLREADPIXELSPROC, glReadPixels)                            \
-  X(PFNGLCLEARBUFFERFVPROC, glClearBufferfv)                      \
-  X(PFNGLCLEARBUFFERUIVPROC, glClearBufferuiv)                    \
-  X(PFNGLCOLORMASKPROC, glColorMask)                              \
-  X(PFNGLDEPTHFUNCPROC, glDepthFunc)                              \
-  X(PFNGLDEPTHMASKPROC, glDepthMask)                              \
-  X(PFNGLBLENDFUNCSEPARATEPROC, glBlendFuncSeparate)              \
-  X(PFNGLBLENDEQUATIONSEPARATEPROC, glBlendEquationSeparate)      \
-  X(PFNGLCULLFACEPROC, glCullFace)                                \
-  X(PFNGLFRONTFACEPROC, glFrontFace)                              \
-  X(PFNGLPROVOKINGVERTEXPROC, glProvokingVertex)                  \
-  X(PFNGLSCISSORPROC, glScissor)                                  \
-  X(PFNGLVIEWPORTPROC, glViewport)                                \
-  X(PFNGLDRAWARRAYSPROC, glDrawArrays)                            \
+#define TESSERA_GLREF_FUNCTIONS(X)                               \
+  X(PFNGLGETERRORPROC, glGetError)                               \
+  X(PFNGLGETSTRINGPROC, glGetString)                             \
+  X(PFNGLGETSTRINGIPROC, glGetStringi)                           \
+  X(PFNGLGETINTEGERVPROC, glGetIntegerv)                         \
+  X(PFNGLFINISHPROC, glFinish)                                   \
+  X(PFNGLENABLEPROC, glEnable)                                   \
+  X(PFNGLDISABLEPROC, glDisable)                                 \
+  X(PFNGLPIXELSTOREIPROC, glPixelStorei)                         \
+  X(PFNGLCREATESHADERPROC, glCreateShader)                       \
+  X(PFNGLSHADERSOURCEPROC, glShaderSource)                       \
+  X(PFNGLCOMPILESHADERPROC, glCompileShader)                     \
+  X(PFNGLGETSHADERIVPROC, glGetShaderiv)                         \
+  X(PFNGLGETSHADERINFOLOGPROC, glGetShaderInfoLog)               \
+  X(PFNGLDELETESHADERPROC, glDeleteShader)                       \
+  X(PFNGLCREATEPROGRAMPROC, glCreateProgram)                     \
+  X(PFNGLATTACHSHADERPROC, glAttachShader)                       \
+  X(PFNGLDETACHSHADERPROC, glDetachShader)                       \
+  X(PFNGLLINKPROGRAMPROC, glLinkProgram)                         \
+  X(PFNGLGETPROGRAMIVPROC, glGetProgramiv)                       \
+  X(PFNGLGETPROGRAMINFOLOGPROC, glGetProgramInfoLog)             \
+  X(PFNGLDELETEPROGRAMPROC, glDeleteProgram)                     \
+  X(PFNGLUSEPROGRAMPROC, glUseProgram)                           \
+  X(PFNGLGETUNIFORMLOCATIONPROC, glGetUniformLocation)           \
+  X(PFNGLUNIFORM1FPROC, glUniform1f)                             \
+  X(PFNGLUNIFORM1IPROC, glUniform1i)                             \
+  X(PFNGLUNIFORM1UIPROC, glUniform1ui)                           \
+  X(PFNGLUNIFORM2FVPROC, glUniform2fv)                           \
+  X(PFNGLUNIFORM3FVPROC, glUniform3fv)                           \
+  X(PFNGLUNIFORM4FVPROC, glUniform4fv)                           \
+  X(PFNGLUNIFORM4IVPROC, glUniform4iv)                           \
+  X(PFNGLUNIFORMMATRIX3FVPROC, glUniformMatrix3fv)               \
+  X(PFNGLUNIFORMMATRIX4FVPROC, glUniformMatrix4fv)               \
+  X(PFNGLGENVERTEXARRAYSPROC, glGenVertexArrays)                 \
+  X(PFNGLBINDVERTEXARRAYPROC, glBindVertexArray)                 \
+  X(PFNGLDELETEVERTEXARRAYSPROC, glDeleteVertexArrays)           \
+  X(PFNGLGENBUFFERSPROC, glGenBuffers)                           \
+  X(PFNGLBINDBUFFERPROC, glBindBuffer)                           \
+  X(PFNGLBUFFERDATAPROC, glBufferData)                           \
+  X(PFNGLDELETEBUFFERSPROC, glDeleteBuffers)                     \
+  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, glEnableVertexAttribArray) \
+  X(PFNGLVERTEXATTRIBPOINTERPROC, glVertexAttribPointer)         \
+  X(PFNGLVERTEXATTRIBIPOINTERPROC, glVertexAttribIPointer)       \
+  X(PFNGLGENTEXTURESPROC, glGenTextures)                         \
+  X(PFNGLBINDTEXTUREPROC, glBindTexture)                         \
+  X(PFNGLDELETETEXTURESPROC, glDeleteTextures)                   \
+  X(PFNGLACTIVETEXTUREPROC, glActiveTexture)                     \
+  X(PFNGLTEXIMAGE2DPROC, glTexImage2D)                           \
+  X(PFNGLTEXPARAMETERIPROC, glTexParameteri)                     \
+  X(PFNGLTEXPARAMETERFPROC, glTexParameterf)                     \
+  X(PFNGLTEXPARAMETERFVPROC, glTexParameterfv)                   \
+  X(PFNGLGENFRAMEBUFFERSPROC, glGenFramebuffers)                 \
+  X(PFNGLBINDFRAMEBUFFERPROC, glBindFramebuffer)                 \
+  X(PFNGLDELETEFRAMEBUFFERSPROC, glDeleteFramebuffers)           \
+  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, glFramebufferRenderbuffer) \
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, glCheckFramebufferStatus)   \
+  X(PFNGLGENRENDERBUFFERSPROC, glGenRenderbuffers)               \
+  X(PFNGLBINDRENDERBUFFERPROC, glBindRenderbuffer)               \
+  X(PFNGLRENDERBUFFERSTORAGEPROC, glRenderbufferStorage)         \
+  X(PFNGLDELETERENDERBUFFERSPROC, glDeleteRenderbuffers)         \
+  X(PFNGLDRAWBUFFERSPROC, glDrawBuffers)                         \
+  X(PFNGLREADBUFFERPROC, glReadBuffer)                           \
+  X(PFNGLREADPIXELSPROC, glReadPixels)                           \
+  X(PFNGLCLEARBUFFERFVPROC, glClearBufferfv)                     \
+  X(PFNGLCLEARBUFFERUIVPROC, glClearBufferuiv)                   \
+  X(PFNGLCOLORMASKPROC, glColorMask)                             \
+  X(PFNGLDEPTHFUNCPROC, glDepthFunc)                             \
+  X(PFNGLDEPTHMASKPROC, glDepthMask)                             \
+  X(PFNGLBLENDFUNCSEPARATEPROC, glBlendFuncSeparate)             \
+  X(PFNGLBLENDEQUATIONSEPARATEPROC, glBlendEquationSeparate)     \
+  X(PFNGLCULLFACEPROC, glCullFace)                               \
+  X(PFNGLFRONTFACEPROC, glFrontFace)                             \
+  X(PFNGLPROVOKINGVERTEXPROC, glProvokingVertex)                 \
+  X(PFNGLSCISSORPROC, glScissor)                                 \
+  X(PFNGLVIEWPORTPROC, glViewport)                               \
+  X(PFNGLDRAWARRAYSPROC, glDrawArrays)                           \
   X(PFNGLDRAWELEMENTSPROC, glDrawElements)
 
 struct GL {
@@ -104,50 +104,82 @@ struct GL {
 
 const char* eglErrorName(EGLint e) {
   switch (e) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_CURRENT_SURFACE: return "EGL_BAD_CURRENT_SURFACE";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_NATIVE_PIXMAP: return "EGL_BAD_NATIVE_PIXMAP";
-    case EGL_BAD_NATIVE_WINDOW: return "EGL_BAD_NATIVE_WINDOW";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
-    case EGL_CONTEXT_LOST: return "EGL_CONTEXT_LOST";
-    default: return "unknown EGL error";
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_CURRENT_SURFACE:
+      return "EGL_BAD_CURRENT_SURFACE";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_NATIVE_PIXMAP:
+      return "EGL_BAD_NATIVE_PIXMAP";
+    case EGL_BAD_NATIVE_WINDOW:
+      return "EGL_BAD_NATIVE_WINDOW";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE:
+      return "EGL_BAD_SURFACE";
+    case EGL_CONTEXT_LOST:
+      return "EGL_CONTEXT_LOST";
+    default:
+      return "unknown EGL error";
   }
 }
 
 const char* glErrorName(GLenum e) {
   switch (e) {
-    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
-    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
-    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
-    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
-    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
-    case GL_STACK_UNDERFLOW: return "GL_STACK_UNDERFLOW";
-    case GL_STACK_OVERFLOW: return "GL_STACK_OVERFLOW";
-    default: return "unknown GL error";
+    case GL_INVALID_ENUM:
+      return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE:
+      return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION:
+      return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY:
+      return "GL_OUT_OF_MEMORY";
+    case GL_STACK_UNDERFLOW:
+      return "GL_STACK_UNDERFLOW";
+    case GL_STACK_OVERFLOW:
+      return "GL_STACK_OVERFLOW";
+    default:
+      return "unknown GL error";
   }
 }
 
 const char* framebufferStatusName(GLenum s) {
   switch (s) {
-    case GL_FRAMEBUFFER_UNDEFINED: return "GL_FRAMEBUFFER_UNDEFINED";
-    case GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT: return "GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT";
+    case GL_FRAMEBUFFER_UNDEFINED:
+      return "GL_FRAMEBUFFER_UNDEFINED";
+    case GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT:
+      return "GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT";
     case GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT:
       return "GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT";
-    case GL_FRAMEBUFFER_INCOMPLETE_DRAW_BUFFER: return "GL_FRAMEBUFFER_INCOMPLETE_DRAW_BUFFER";
-    case GL_FRAMEBUFFER_INCOMPLETE_READ_BUFFER: return "GL_FRAMEBUFFER_INCOMPLETE_READ_BUFFER";
-    case GL_FRAMEBUFFER_UNSUPPORTED: return "GL_FRAMEBUFFER_UNSUPPORTED";
-    case GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE: return "GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE";
-    case GL_FRAMEBUFFER_INCOMPLETE_LAYER_TARGETS: return "GL_FRAMEBUFFER_INCOMPLETE_LAYER_TARGETS";
-    default: return "unknown framebuffer status";
+    case GL_FRAMEBUFFER_INCOMPLETE_DRAW_BUFFER:
+      return "GL_FRAMEBUFFER_INCOMPLETE_DRAW_BUFFER";
+    case GL_FRAMEBUFFER_INCOMPLETE_READ_BUFFER:
+      return "GL_FRAMEBUFFER_INCOMPLETE_READ_BUFFER";
+    case GL_FRAMEBUFFER_UNSUPPORTED:
+      return "GL_FRAMEBUFFER_UNSUPPORTED";
+    case GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE:
+      return "GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE";
+    case GL_FRAMEBUFFER_INCOMPLETE_LAYER_TARGETS:
+      return "GL_FRAMEBUFFER_INCOMPLETE_LAYER_TARGETS";
+    default:
+      return "unknown framebuffer status";
   }
 }
 
@@ -316,9 +348,11 @@ struct Context::Impl {
   static GLenum uploadType(GLenum internalFormat) {
     switch (internalFormat) {
       case GL_RGBA8:
-      case GL_SRGB8_ALPHA8: return GL_UNSIGNED_BYTE;
+      case GL_SRGB8_ALPHA8:
+        return GL_UNSIGNED_BYTE;
       case GL_RGBA32F:
-      case GL_RGBA16F: return GL_FLOAT;
+      case GL_RGBA16F:
+        return GL_FLOAT;
       default:
         throw std::invalid_argument(
             "glref: texture internalFormat must be GL_RGBA8, GL_SRGB8_ALPHA8, GL_RGBA32F or "
@@ -382,7 +416,8 @@ std::string Context::Impl::create() {
   {
     std::lock_guard<std::mutex> lock(displayMutex);
     if (displayUsers == 0) {
-      EGLDisplay d = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+      EGLDisplay d =
+          getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
       if (d == EGL_NO_DISPLAY) return "no EGL display";
       EGLint maj = 0, min = 0;
       if (!eglInitialize(d, &maj, &min))
@@ -430,8 +465,8 @@ std::string Context::Impl::create() {
   if (!eglMakeCurrent(impl.display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl.context))
     return std::string("eglMakeCurrent(EGL_NO_SURFACE): ") + eglErrorName(eglGetError());
 
-#define TESSERA_GLREF_LOAD(type, name)                                                   \
-  impl.gl.name = reinterpret_cast<type>(eglGetProcAddress(#name));                       \
+#define TESSERA_GLREF_LOAD(type, name)                             \
+  impl.gl.name = reinterpret_cast<type>(eglGetProcAddress(#name)); \
   if (!impl.gl.name) return "eglGetProcAddress(" #name ") returned null";
   TESSERA_GLREF_FUNCTIONS(TESSERA_GLREF_LOAD)
 #undef TESSERA_GLREF_LOAD
@@ -439,7 +474,8 @@ std::string Context::Impl::create() {
   impl.gl.glGetIntegerv(GL_MAJOR_VERSION, &impl.major);
   impl.gl.glGetIntegerv(GL_MINOR_VERSION, &impl.minor);
   if (impl.major * 10 + impl.minor < 33) return "the context is older than OpenGL 3.3";
-  // Cleared once here; draw() keeps it enabled (it only affects sRGB attachments).
+  // Enabled here, and again by clear() and draw() in case raw GL turned it off; it only affects
+  // sRGB attachments.
   impl.gl.glEnable(GL_FRAMEBUFFER_SRGB);
   impl.gl.glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   impl.gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -641,8 +677,8 @@ unsigned Context::mesh(const MeshDesc& d) {
     m.gl.glEnableVertexAttribArray(a.location);
     const void* offset = reinterpret_cast<const void*>(a.offsetBytes);
     if (a.integer)
-      m.gl.glVertexAttribIPointer(a.location, a.components, GL_UNSIGNED_INT,
-                                  GLsizei(d.strideBytes), offset);
+      m.gl.glVertexAttribIPointer(a.location, a.components, GL_UNSIGNED_INT, GLsizei(d.strideBytes),
+                                  offset);
     else
       m.gl.glVertexAttribPointer(a.location, a.components, GL_FLOAT, GL_FALSE,
                                  GLsizei(d.strideBytes), offset);
@@ -729,10 +765,18 @@ unsigned Context::framebuffer(int width, int height, ColorFormat color, bool dep
     throw std::invalid_argument("glref: framebuffer size must be 1.." + std::to_string(maxSize));
   GLenum internalFormat = GL_RGBA8;
   switch (color) {
-    case ColorFormat::rgba8: internalFormat = GL_RGBA8; break;
-    case ColorFormat::srgb8Alpha8: internalFormat = GL_SRGB8_ALPHA8; break;
-    case ColorFormat::rgba32f: internalFormat = GL_RGBA32F; break;
-    case ColorFormat::r32ui: internalFormat = GL_R32UI; break;
+    case ColorFormat::rgba8:
+      internalFormat = GL_RGBA8;
+      break;
+    case ColorFormat::srgb8Alpha8:
+      internalFormat = GL_SRGB8_ALPHA8;
+      break;
+    case ColorFormat::rgba32f:
+      internalFormat = GL_RGBA32F;
+      break;
+    case ColorFormat::r32ui:
+      internalFormat = GL_R32UI;
+      break;
   }
   Framebuffer f;
   f.width = width;
@@ -794,7 +838,8 @@ void Context::draw(unsigned framebuffer, unsigned program, unsigned mesh, const 
   const Framebuffer& f = m.framebuffer(framebuffer);
   m.requireProgram(program);
   auto it = m.meshes.find(mesh);
-  if (it == m.meshes.end()) throw std::invalid_argument("glref: unknown mesh " + std::to_string(mesh));
+  if (it == m.meshes.end())
+    throw std::invalid_argument("glref: unknown mesh " + std::to_string(mesh));
   const Mesh& me = it->second;
   const GL& gl = m.gl;
 
@@ -930,7 +975,8 @@ void Context::releaseMesh(unsigned mesh) {
   Impl& m = *impl_;
   m.begin("releaseMesh");
   auto it = m.meshes.find(mesh);
-  if (it == m.meshes.end()) throw std::invalid_argument("glref: unknown mesh " + std::to_string(mesh));
+  if (it == m.meshes.end())
+    throw std::invalid_argument("glref: unknown mesh " + std::to_string(mesh));
   m.gl.glDeleteVertexArrays(1, &it->second.vao);
   m.gl.glDeleteBuffers(1, &it->second.vbo);
   if (it->second.ibo) m.gl.glDeleteBuffers(1, &it->second.ibo);

@@ -149,8 +149,13 @@ inline qfloat abs(qfloat a) {
   return qfloat(_mm_and_ps(a.v, _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff))));
 }
 inline qfloat sqrt(qfloat a) { return qfloat(_mm_sqrt_ps(a.v)); }
-/// Truncation towards zero, as (int)x; lanes outside the int range give INT32_MIN.
-inline qint toInt(qfloat a) { return qint(_mm_cvttps_epi32(a.v)); }
+/// Truncation towards zero, as (int)x; lanes outside the int range give INT32_MIN, and so does
+/// NaN (made explicit: compilers fold the instruction for constant NaN differently).
+inline qint toInt(qfloat a) {
+  __m128i r = _mm_cvttps_epi32(a.v);
+  __m128i nan = _mm_castps_si128(_mm_cmpunord_ps(a.v, a.v));
+  return qint(_mm_or_si128(_mm_andnot_si128(nan, r), _mm_and_si128(nan, _mm_set1_epi32(INT32_MIN))));
+}
 inline qfloat toFloat(qint a) { return qfloat(_mm_cvtepi32_ps(a.v)); }
 inline qint bitsOf(qfloat a) { return qint(_mm_castps_si128(a.v)); }
 inline qfloat floatFromBits(qint a) { return qfloat(_mm_castsi128_ps(a.v)); }

@@ -99,11 +99,11 @@ struct DrawState {
 };
 
 /// One mip level: width * height texels, tightly packed rows (4 bytes per texel for RGBA8/sRGB,
-/// 16 for RGBA32F). Row 0 of `data` is uploaded first, which GL calls texel row t = 0, the
-/// *bottom* of a 2D texture when it is drawn the usual way (t = 0 at the bottom). If your image is
-/// stored top row first, flip it or sample with t' = 1 - t; that choice is the caller's. For cube
-/// faces, row 0 is tc = 0 of the spec's face table (OpenGL 4.6, 8.13), which is how cube-map face
-/// images are conventionally stored, top row first, with no flip.
+/// 16, four floats, for RGBA32F/RGBA16F). Row 0 of `data` is uploaded first, which GL calls texel
+/// row t = 0, the *bottom* of a 2D texture when it is drawn the usual way (t = 0 at the bottom). If
+/// your image is stored top row first, flip it or sample with t' = 1 - t; that choice is the
+/// caller's. For cube faces, row 0 is tc = 0 of the spec's face table (OpenGL 4.6, 8.13), which is
+/// how cube-map face images are conventionally stored, top row first, with no flip.
 struct TextureLevel {
   int width, height;
   const void* data;
@@ -215,7 +215,7 @@ class Context {
   /// readRGBA8: rgba8 or srgb8Alpha8 framebuffers; returns the stored bytes (for sRGB, the
   /// encoded values, not decoded to linear), 4 per pixel.
   std::vector<uint8_t> readRGBA8(unsigned framebuffer);
-  std::vector<float> readRGBA32F(unsigned framebuffer);  ///< rgba32f, 4 floats per pixel
+  std::vector<float> readRGBA32F(unsigned framebuffer);   ///< rgba32f, 4 floats per pixel
   std::vector<uint32_t> readR32UI(unsigned framebuffer);  ///< r32ui, one uint per pixel
   /// The depth attachment's window-space depth (0..1), one float per pixel; throws without one.
   std::vector<float> readDepth(unsigned framebuffer);

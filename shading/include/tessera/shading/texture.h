@@ -1,0 +1,100 @@
+// Textures: images with mip chains, in the formats the pipeline samples.
+//
+// Storage keeps the source precision. 8-bit formats (R8, RG8, RGBA8, RGBA8 sRGB) are stored as four
+// bytes per texel (missing channels filled as Vulkan's "component substitution" says: 0 for G and B,
+// 1 for A); every wider format (R16/RGBA16 UNORM, R16F/RGBA16F, R32F/RGBA32F) is stored as four
+// floats per texel, which represent all of them exactly. sRGB-encoded texels are decoded to linear
+// before filtering (alpha is linear), as the Vulkan spec's "Texel Input Operations" require.
+//
+// Mip levels follow GL's pyramid: level i is max(1, floor(size / 2^i)) on each axis, down to 1x1.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+namespace tessera {
+
+enum class TexelFormat {
+  r8,
+  rg8,
+  rgba8,
+  rgba8Srgb,
+  r16,
+  rgba16,
+  r16f,
+  rgba16f,
+  r32f,
+  rgba32f,
+};
+const char* texelFormatName(TexelFormat f);
+/// True for the formats stored as four bytes per texel.
+constexpr bool isByteFormat(TexelFormat f) {
+  return f == TexelFormat::r8 || f == TexelFormat::rg8 || f == TexelFormat::rgba8 ||
+         f == TexelFormat::rgba8Srgb;
+}
+
+/// How missing mip levels are made (only used when a texture is created without them).
+enum class MipFilter {
+  box,  // 2x2 average in linear space; for odd sizes the last row/column is dropped (GL's pyramid)
+};
+
+/// One mip level's placement in the texture's storage.
+struct MipLevel {
+  int32_t width = 0, height = 0;
+  size_t offset = 0;  // in texels
+};
+
+/// A 2D texture with its mip chain.
+class Texture2D {
+ public:
+  Texture2D() = default;
+
+  /// Creates a texture from tightly packed pixel rows (row 0 first, which becomes t = 0).
+  /// `channels` 1..4 of `componentBytes` 1 (u8), 2 (u16 UNORM) or 4 (f32) each; `srgb` marks
+  /// 8-bit colour data as sRGB-encoded. Builds the full mip chain when `mipmaps` is true.
+  /// Throws std::invalid_argument for sizes outside 1..16384 or a mismatched channel layout.
+  static Texture2D fromPixels(int32_t width, int32_t height, int channels, int componentBytes,
+                              const void* data, bool srgb, bool mipmaps = true);
+  /// An RGBA8 (or sRGB) texture from explicitly given levels (e.g. a pre-filtered chain): level
+  /// i must be max(1, floor(w0 / 2^i)) x max(1, floor(h0 / 2^i)).
+  static Texture2D fromLevels(TexelFormat format, const std::vector<std::vector<glm::vec4>>& levels,
+                              int32_t width, int32_t height);
+  /// Loads an image file through OpenImageIO (PNG, JPEG, HDR, EXR, TIFF, ...). 8-bit files become
+  /// rgba8 (or rgba8Srgb when `srgb`), 16-bit files rgba16, float files rgba32f.
+  /// Throws std::runtime_error naming the file on failure.
+  static Texture2D load(const std::string& path, bool srgb, bool mipmaps = true);
+
+  /// Replaces levels 1.. by a new chain computed from level 0.
+  void generateMipmaps(MipFilter filter = MipFilter::box);
+
+  TexelFormat format() const { return format_; }
+  int32_t width(int level = 0) const { return levels_[size_t(level)].width; }
+  int32_t height(int level = 0) const { return levels_[size_t(level)].height; }
+  int levels() const { return int(levels_.size()); }
+  const MipLevel& level(int i) const { return levels_[size_t(i)]; }
+  bool empty() const { return levels_.empty(); }
+  bool srgb() const { return format_ == TexelFormat::rgba8Srgb; }
+
+  /// Texel (x, y) of a level, decoded to linear float RGBA.
+  glm::vec4 texel(int level, int32_t x, int32_t y) const;
+
+  // Raw storage (for the samplers).
+  const uint32_t* bytes() const { return bytes_.data(); }  // byte formats: RGBA8 packed, R lowest
+  const glm::vec4* floats() const { return floats_.data(); }
+
+ private:
+  TexelFormat format_ = TexelFormat::rgba8;
+  std::vector<MipLevel> levels_;
+  std::vector<uint32_t> bytes_;
+  std::vector<glm::vec4> floats_;
+  void layoutLevels(int32_t width, int32_t height, bool mipmaps);
+};
+
+/// Number of levels in a full mip chain of a w x h image.
+int fullMipCount(int32_t width, int32_t height);
+
+}  // namespace tessera

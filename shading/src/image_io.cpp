@@ -1,0 +1,61 @@
+// Image files through OpenImageIO.
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tessera/shading/texture.h"
+
+namespace tessera {
+
+Texture2D Texture2D::load(const std::string& path, bool srgb, bool mipmaps) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw std::runtime_error(path + ": cannot read image (" + OIIO::geterror() + ")");
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384) {
+    throw std::runtime_error(path + ": image size " + std::to_string(spec.width) + "x" +
+                             std::to_string(spec.height) + " is outside 1x1 .. 16384x16384");
+  }
+  const int channels = std::min(spec.nchannels, 4);
+  // Keep the file's precision: 8-bit stays 8-bit, 16-bit integer becomes 16-bit UNORM, anything
+  // else (half, float, 32-bit) becomes float.
+  OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
+  int bytes = 4;
+  if (spec.format == OIIO::TypeDesc::UINT8) {
+    type = OIIO::TypeDesc::UINT8;
+    bytes = 1;
+  } else if (spec.format == OIIO::TypeDesc::UINT16) {
+    type = OIIO::TypeDesc::UINT16;
+    bytes = 2;
+  }
+  std::vector<uint8_t> pixels(size_t(spec.width) * size_t(spec.height) * size_t(channels) *
+                              size_t(bytes));
+  if (!in->read_image(0, 0, 0, channels, type, pixels.data())) {
+    throw std::runtime_error(path + ": cannot decode image (" + in->geterror() + ")");
+  }
+  in->close();
+  // Grey + alpha files are luminance-alpha, not RG: expand to RGBA.
+  if (channels == 2 || (channels == 1 && bytes == 1 && srgb)) {
+    std::vector<uint8_t> rgba(size_t(spec.width) * size_t(spec.height) * 4 * size_t(bytes));
+    const size_t n = size_t(spec.width) * size_t(spec.height);
+    for (size_t i = 0; i < n; ++i) {
+      for (int c = 0; c < 4; ++c) {
+        size_t from = (c < 3 ? 0 : 1);
+        const uint8_t* src = pixels.data() + (i * size_t(channels) + (channels == 2 ? from : 0)) * size_t(bytes);
+        uint8_t* dst = rgba.data() + (i * 4 + size_t(c)) * size_t(bytes);
+        if (c == 3 && channels == 1) {
+          for (int b = 0; b < bytes; ++b) dst[b] = 0xff;
+        } else {
+          std::copy(src, src + bytes, dst);
+        }
+      }
+    }
+    return fromPixels(spec.width, spec.height, 4, bytes, rgba.data(), srgb, mipmaps);
+  }
+  return fromPixels(spec.width, spec.height, channels, bytes, pixels.data(), srgb, mipmaps);
+}
+
+}  // namespace tessera

@@ -1,0 +1,190 @@
+#include "tessera/shading/texture.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "tessera/shading/color.h"
+
+namespace tessera {
+
+const char* texelFormatName(TexelFormat f) {
+  switch (f) {
+    case TexelFormat::r8: return "r8";
+    case TexelFormat::rg8: return "rg8";
+    case TexelFormat::rgba8: return "rgba8";
+    case TexelFormat::rgba8Srgb: return "rgba8Srgb";
+    case TexelFormat::r16: return "r16";
+    case TexelFormat::rgba16: return "rgba16";
+    case TexelFormat::r16f: return "r16f";
+    case TexelFormat::rgba16f: return "rgba16f";
+    case TexelFormat::r32f: return "r32f";
+    case TexelFormat::rgba32f: return "rgba32f";
+  }
+  return "?";
+}
+
+int fullMipCount(int32_t width, int32_t height) {
+  int n = 1;
+  while (width > 1 || height > 1) {
+    width = std::max(1, width / 2);
+    height = std::max(1, height / 2);
+    ++n;
+  }
+  return n;
+}
+
+void Texture2D::layoutLevels(int32_t width, int32_t height, bool mipmaps) {
+  if (width < 1 || height < 1 || width > 16384 || height > 16384) {
+    throw std::invalid_argument("texture size " + std::to_string(width) + "x" +
+                                std::to_string(height) + " is outside 1x1 .. 16384x16384");
+  }
+  levels_.clear();
+  size_t offset = 0;
+  int n = mipmaps ? fullMipCount(width, height) : 1;
+  for (int i = 0; i < n; ++i) {
+    levels_.push_back({width, height, offset});
+    offset += size_t(width) * size_t(height);
+    width = std::max(1, width / 2);
+    height = std::max(1, height / 2);
+  }
+  if (isByteFormat(format_)) {
+    bytes_.assign(offset, 0);
+    floats_.clear();
+  } else {
+    floats_.assign(offset, glm::vec4(0.0f));
+    bytes_.clear();
+  }
+}
+
+Texture2D Texture2D::fromPixels(int32_t width, int32_t height, int channels, int componentBytes,
+                                const void* data, bool srgb, bool mipmaps) {
+  if (channels < 1 || channels > 4)
+    throw std::invalid_argument("texture: " + std::to_string(channels) + " channels");
+  if (componentBytes != 1 && componentBytes != 2 && componentBytes != 4)
+    throw std::invalid_argument("texture: components of " + std::to_string(componentBytes) +
+                                " bytes");
+  Texture2D t;
+  if (componentBytes == 1) {
+    t.format_ = srgb && channels >= 3 ? TexelFormat::rgba8Srgb
+                : channels == 1       ? TexelFormat::r8
+                : channels == 2       ? TexelFormat::rg8
+                                      : TexelFormat::rgba8;
+  } else if (componentBytes == 2) {
+    t.format_ = channels == 1 ? TexelFormat::r16 : TexelFormat::rgba16;
+  } else {
+    t.format_ = channels == 1 ? TexelFormat::r32f : TexelFormat::rgba32f;
+  }
+  t.layoutLevels(width, height, mipmaps);
+  const size_t n = size_t(width) * size_t(height);
+  if (componentBytes == 1) {
+    const uint8_t* p = static_cast<const uint8_t*>(data);
+    for (size_t i = 0; i < n; ++i, p += channels) {
+      // Vulkan's component substitution: missing G, B are 0 and a missing A is 1.
+      uint8_t r = p[0], g = channels >= 2 ? p[1] : 0, b = channels >= 3 ? p[2] : 0;
+      uint8_t a = channels == 4 ? p[3] : 255;
+      t.bytes_[i] = uint32_t(r) | uint32_t(g) << 8 | uint32_t(b) << 16 | uint32_t(a) << 24;
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) {
+      float c[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+      for (int ch = 0; ch < channels; ++ch) {
+        if (componentBytes == 2) {
+          uint16_t v;
+          std::memcpy(&v, static_cast<const uint8_t*>(data) + (i * size_t(channels) + size_t(ch)) * 2, 2);
+          c[ch] = float(v) / 65535.0f;
+        } else {
+          std::memcpy(&c[ch], static_cast<const uint8_t*>(data) + (i * size_t(channels) + size_t(ch)) * 4, 4);
+        }
+      }
+      t.floats_[i] = glm::vec4(c[0], c[1], c[2], c[3]);
+    }
+  }
+  if (mipmaps) t.generateMipmaps();
+  return t;
+}
+
+Texture2D Texture2D::fromLevels(TexelFormat format,
+                                const std::vector<std::vector<glm::vec4>>& levels, int32_t width,
+                                int32_t height) {
+  Texture2D t;
+  t.format_ = format;
+  t.layoutLevels(width, height, levels.size() > 1);
+  if (levels.size() > size_t(t.levels()))
+    throw std::invalid_argument("texture: more levels given than the chain has");
+  t.levels_.resize(levels.size());
+  for (size_t l = 0; l < levels.size(); ++l) {
+    const MipLevel& m = t.levels_[l];
+    if (levels[l].size() != size_t(m.width) * size_t(m.height))
+      throw std::invalid_argument("texture: level " + std::to_string(l) + " should be " +
+                                  std::to_string(m.width) + "x" + std::to_string(m.height));
+    for (size_t i = 0; i < levels[l].size(); ++i) {
+      const glm::vec4& c = levels[l][i];
+      if (isByteFormat(format)) {
+        bool srgb = format == TexelFormat::rgba8Srgb;
+        uint8_t ch[4];
+        for (int k = 0; k < 4; ++k) ch[k] = (srgb && k < 3) ? linearToSrgb8(c[k]) : floatToUnorm8(c[k]);
+        t.bytes_[m.offset + i] = uint32_t(ch[0]) | uint32_t(ch[1]) << 8 | uint32_t(ch[2]) << 16 |
+                                 uint32_t(ch[3]) << 24;
+      } else {
+        t.floats_[m.offset + i] = c;
+      }
+    }
+  }
+  return t;
+}
+
+glm::vec4 Texture2D::texel(int level, int32_t x, int32_t y) const {
+  const MipLevel& m = levels_[size_t(level)];
+  size_t i = m.offset + size_t(y) * size_t(m.width) + size_t(x);
+  if (!isByteFormat(format_)) return floats_[i];
+  uint32_t p = bytes_[i];
+  uint8_t c[4] = {uint8_t(p), uint8_t(p >> 8), uint8_t(p >> 16), uint8_t(p >> 24)};
+  if (format_ == TexelFormat::rgba8Srgb)
+    return {srgb8ToLinear(c[0]), srgb8ToLinear(c[1]), srgb8ToLinear(c[2]), unorm8ToFloat(c[3])};
+  return {unorm8ToFloat(c[0]), unorm8ToFloat(c[1]), unorm8ToFloat(c[2]), unorm8ToFloat(c[3])};
+}
+
+void Texture2D::generateMipmaps(MipFilter) {
+  // Rebuild the chain from level 0 (the layout may have been a single level).
+  const int32_t w0 = levels_[0].width, h0 = levels_[0].height;
+  std::vector<uint32_t> base8;
+  std::vector<glm::vec4> baseF;
+  if (isByteFormat(format_)) {
+    base8.assign(bytes_.begin(), bytes_.begin() + size_t(w0) * size_t(h0));
+  } else {
+    baseF.assign(floats_.begin(), floats_.begin() + size_t(w0) * size_t(h0));
+  }
+  layoutLevels(w0, h0, true);
+  if (isByteFormat(format_)) {
+    std::copy(base8.begin(), base8.end(), bytes_.begin());
+  } else {
+    std::copy(baseF.begin(), baseF.end(), floats_.begin());
+  }
+  const bool srgb = format_ == TexelFormat::rgba8Srgb;
+  for (size_t l = 1; l < levels_.size(); ++l) {
+    const MipLevel& src = levels_[l - 1];
+    const MipLevel& dst = levels_[l];
+    for (int32_t y = 0; y < dst.height; ++y) {
+      for (int32_t x = 0; x < dst.width; ++x) {
+        // The 2x2 box (1x2 or 2x1 once an axis has reached 1), averaged in linear space.
+        int32_t x0 = std::min(2 * x, src.width - 1), x1 = std::min(2 * x + 1, src.width - 1);
+        int32_t y0 = std::min(2 * y, src.height - 1), y1 = std::min(2 * y + 1, src.height - 1);
+        glm::vec4 s = (texel(int(l) - 1, x0, y0) + texel(int(l) - 1, x1, y0)) +
+                      (texel(int(l) - 1, x0, y1) + texel(int(l) - 1, x1, y1));
+        s *= 0.25f;
+        size_t i = dst.offset + size_t(y) * size_t(dst.width) + size_t(x);
+        if (isByteFormat(format_)) {
+          uint8_t c[4];
+          for (int k = 0; k < 4; ++k) c[k] = (srgb && k < 3) ? linearToSrgb8(s[k]) : floatToUnorm8(s[k]);
+          bytes_[i] = uint32_t(c[0]) | uint32_t(c[1]) << 8 | uint32_t(c[2]) << 16 | uint32_t(c[3]) << 24;
+        } else {
+          floats_[i] = s;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace tessera

@@ -1,0 +1,4 @@
+tessera_test(test_shading
+  test_lanes.cpp
+  test_sampler.cpp
+)
