@@ -7,9 +7,9 @@
 
 namespace tessera {
 
-std::vector<uint32_t> assembleTriangles(Topology topology, ProvokingVertex provoking,
-                                        IndexType indexType, const void* indices,
-                                        uint32_t count, uint32_t vertexCount) {
+void assembleTriangles(Topology topology, ProvokingVertex provoking, IndexType indexType,
+                       const void* indices, uint32_t count, uint32_t vertexCount,
+                       std::vector<uint32_t>& out) {
   auto index = [&](uint32_t i) -> uint32_t {
     uint32_t v;
     switch (indexType) {
@@ -26,7 +26,7 @@ std::vector<uint32_t> assembleTriangles(Topology topology, ProvokingVertex provo
   };
   if (indexType != IndexType::none && !indices && count > 0)
     throw std::invalid_argument("indexed draw without an index buffer");
-  std::vector<uint32_t> out;
+  out.clear();
   const bool first = provoking == ProvokingVertex::first;
   switch (topology) {
     case Topology::triangleList:
@@ -68,7 +68,6 @@ std::vector<uint32_t> assembleTriangles(Topology topology, ProvokingVertex provo
       }
       break;
   }
-  return out;
 }
 
 namespace {
@@ -123,6 +122,7 @@ void assembleChunk(const AssemblyParams& params, const VertexStageOutput& vertic
                            Interpolation::flat) != params.interpolation.end()};
   out.triangles.clear();
   out.varyings.clear();
+  out.clipped = out.dropped = 0;
   out.triangles.reserve(count);
   out.varyings.reserve(size_t(count) * 3 * stride);
   std::vector<float> scratch(size_t(kClipScratchVertices) * std::max<uint32_t>(stride, 1));

@@ -97,17 +97,23 @@ DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride) 
   return plan;
 }
 
-std::vector<SetupChunk> assembleAndBin(const DrawPlan& plan, const VertexStageOutput& vertices) {
+DrawScratch& drawScratch() {
+  thread_local DrawScratch scratch;
+  return scratch;
+}
+
+void assembleAndBin(const DrawPlan& plan, DrawScratch& scratch) {
+  const VertexStageOutput& vertices = scratch.vertices;
   const uint32_t triangles = uint32_t(vertices.triangles.size() / 3);
   const size_t chunkCount = (size_t(triangles) + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
-  std::vector<SetupChunk> chunks(chunkCount);
-  if (plan.bounds.empty()) return {};
-  parallelFor(chunkCount, [&](size_t c) {
+  if (scratch.chunks.size() < chunkCount) scratch.chunks.resize(chunkCount);
+  scratch.chunkCount = plan.bounds.empty() ? 0 : chunkCount;
+  SetupChunk* chunks = scratch.chunks.data();
+  parallelFor(scratch.chunkCount, [&](size_t c) {
     uint32_t first = uint32_t(c) * kTrianglesPerChunk;
     uint32_t count = std::min(kTrianglesPerChunk, triangles - first);
     assembleChunk(plan.assembly, vertices, first, count, plan.grid, chunks[c]);
   });
-  return chunks;
 }
 
 }  // namespace tessera::detail

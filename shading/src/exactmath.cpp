@@ -70,4 +70,60 @@ double pow(double x, double y) {
   return exp2(y * log2(x));
 }
 
+namespace {
+
+// sin and cos on [-pi/4, pi/4] by their Taylor series (error below 1e-17 there).
+double sinKernel(double x) {
+  double x2 = x * x, term = x, sum = x;
+  for (int k = 1; k <= 11; ++k) {
+    term = -term * x2 / double((2 * k) * (2 * k + 1));
+    sum += term;
+  }
+  return sum;
+}
+double cosKernel(double x) {
+  double x2 = x * x, term = 1.0, sum = 1.0;
+  for (int k = 1; k <= 11; ++k) {
+    term = -term * x2 / double((2 * k - 1) * (2 * k));
+    sum += term;
+  }
+  return sum;
+}
+
+// x = n * pi/2 + r with |r| <= pi/4; pi/2 split in two parts (Cody-Waite) for exact reduction.
+int reduce(double x, double& r) {
+  constexpr double kPio2Hi = 1.5707963267341256e+00;  // 33 bits of pi/2
+  constexpr double kPio2Lo = 6.0771005065061922e-11;  // pi/2 - kPio2Hi
+  double n = x * 0.63661977236758134308;              // 2 / pi
+  n = double(int64_t(n < 0.0 ? n - 0.5 : n + 0.5));
+  r = (x - n * kPio2Hi) - n * kPio2Lo;
+  return int(int64_t(n) & 3);
+}
+
+}  // namespace
+
+double sin(double x) {
+  if (!(x - x == 0.0)) return std::numeric_limits<double>::quiet_NaN();  // inf or NaN
+  double r;
+  switch (reduce(x, r)) {
+    case 0: return sinKernel(r);
+    case 1: return cosKernel(r);
+    case 2: return -sinKernel(r);
+    default: return -cosKernel(r);
+  }
+}
+
+double cos(double x) {
+  if (!(x - x == 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  double r;
+  switch (reduce(x, r)) {
+    case 0: return cosKernel(r);
+    case 1: return -sinKernel(r);
+    case 2: return -cosKernel(r);
+    default: return sinKernel(r);
+  }
+}
+
+double tan(double x) { return sin(x) / cos(x); }
+
 }  // namespace tessera::exact

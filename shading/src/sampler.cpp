@@ -60,26 +60,38 @@ LevelView view(const Texture2D& tex, int level) {
   return v;
 }
 
+// UNORM8 texels are filtered as their codes 0..255 and divided by 255 once, after filtering (see
+// sampleRef): the same result as dividing first up to rounding, and nearest filtering still gives
+// exactly c / 255. sRGB texels are decoded through the table (alpha stays a code); float texels
+// are used as stored.
 inline glm::vec4 decode(const LevelView& lv, int32_t x, int32_t y) {
   size_t i = size_t(y) * size_t(lv.width) + size_t(x);
   if (lv.floats) return lv.floats[i];
   uint32_t p = lv.bytes[i];
   if (lv.srgb) {
     return {srgb8ToLinear(uint8_t(p)), srgb8ToLinear(uint8_t(p >> 8)),
-            srgb8ToLinear(uint8_t(p >> 16)), float(p >> 24) / 255.0f};
+            srgb8ToLinear(uint8_t(p >> 16)), float(p >> 24)};
   }
-  return {float(p & 0xff) / 255.0f, float((p >> 8) & 0xff) / 255.0f,
-          float((p >> 16) & 0xff) / 255.0f, float(p >> 24) / 255.0f};
+  return {float(p & 0xff), float((p >> 8) & 0xff), float((p >> 16) & 0xff), float(p >> 24)};
+}
+/// The divisor that turns a filtered value into the result, per channel.
+inline glm::vec4 divisorOf(const Texture2D& t) {
+  if (!isByteFormat(t.format())) return glm::vec4(1.0f);
+  if (t.srgb()) return glm::vec4(1.0f, 1.0f, 1.0f, 255.0f);
+  return glm::vec4(255.0f);
 }
 
 // --- The reference: one lane, one level ---------------------------------------------------------
 
-glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, Filter filter, float sc, float tc) {
+// Levels are filtered in "stored units" (codes for UNORM8); the border colour is converted to
+// them with `border` (the border colour times the divisor).
+glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, const glm::vec4& border,
+                         Filter filter, float sc, float tc) {
   const float u = sc * float(lv.width), v = tc * float(lv.height);
   if (filter == Filter::nearest) {
     int32_t i = wrap(s.addressModeU, toTexelInt(std::floor(u)), lv.width);
     int32_t j = wrap(s.addressModeV, toTexelInt(std::floor(v)), lv.height);
-    if (i < 0 || j < 0) return s.borderColor;
+    if (i < 0 || j < 0) return border;
     return decode(lv, i, j);
   }
   const float up = u - 0.5f, vp = v - 0.5f;
@@ -89,7 +101,7 @@ glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, Filter filter, f
   const int32_t iw0 = wrap(s.addressModeU, i0, lv.width), iw1 = wrap(s.addressModeU, i0 + 1, lv.width);
   const int32_t jw0 = wrap(s.addressModeV, j0, lv.height), jw1 = wrap(s.addressModeV, j0 + 1, lv.height);
   auto fetch = [&](int32_t i, int32_t j) {
-    return (i < 0 || j < 0) ? s.borderColor : decode(lv, i, j);
+    return (i < 0 || j < 0) ? border : decode(lv, i, j);
   };
   const glm::vec4 c00 = fetch(iw0, jw0), c10 = fetch(iw1, jw0);
   const glm::vec4 c01 = fetch(iw0, jw1), c11 = fetch(iw1, jw1);
@@ -116,88 +128,98 @@ LevelChoice chooseLevels(const Texture2D& tex, const Sampler& s, float lambda) {
   c.hi = c.lo = 0;
   c.delta = 0.0f;
   if (s.mipmapMode == MipmapMode::none || q == 0) return c;
-  float d = lambda < 0.0f ? 0.0f : (lambda > float(q) ? float(q) : lambda);
-  if (!(d == d)) d = 0.0f;
+  float d = lambda > 0.0f ? lambda : 0.0f;  // NaN -> 0
+  d = d < float(q) ? d : float(q);
+  // d is in [0, q], so truncation is floor.
+  const int fl = int(d);
   if (s.mipmapMode == MipmapMode::nearest) {
-    c.hi = c.lo = int(std::ceil(d + 0.5f)) - 1;  // the spec's preferred rounding
+    // The spec's preferred rounding, ceil(d + 0.5) - 1: level fl unless fract(d) > 0.5.
+    c.hi = c.lo = (d - float(fl) > 0.5f) ? fl + 1 : fl;
   } else {
-    c.hi = int(std::floor(d));
-    c.lo = c.hi + 1 > q ? q : c.hi + 1;
-    c.delta = d - std::floor(d);
+    c.hi = fl;
+    c.lo = fl + 1 > q ? q : fl + 1;
+    c.delta = d - float(fl);
   }
   return c;
 }
 
 glm::vec4 sampleRef(const Texture2D& tex, const Sampler& s, float u, float v, float lambda) {
   LevelChoice c = chooseLevels(tex, s, lambda);
-  glm::vec4 hi = sampleLevelRef(view(tex, c.hi), s, c.filter, u, v);
-  if (c.lo == c.hi) return hi;
-  glm::vec4 lo = sampleLevelRef(view(tex, c.lo), s, c.filter, u, v);
-  glm::vec4 r;
-  for (int ch = 0; ch < 4; ++ch) r[ch] = (1.0f - c.delta) * hi[ch] + c.delta * lo[ch];
+  const glm::vec4 div = divisorOf(tex);
+  const glm::vec4 border(s.borderColor.x * div.x, s.borderColor.y * div.y, s.borderColor.z * div.z,
+                         s.borderColor.w * div.w);
+  glm::vec4 r = sampleLevelRef(view(tex, c.hi), s, border, c.filter, u, v);
+  if (c.lo != c.hi) {
+    glm::vec4 lo = sampleLevelRef(view(tex, c.lo), s, border, c.filter, u, v);
+    for (int ch = 0; ch < 4; ++ch) r[ch] = (1.0f - c.delta) * r[ch] + c.delta * lo[ch];
+  }
+  for (int ch = 0; ch < 4; ++ch) r[ch] = r[ch] / div[ch];
   return r;
 }
 
 // --- The SSE2 path --------------------------------------------------------------------------------
 
-inline __m128 decodeTexelSse(uint32_t p, const __m128& inv) {
-  // Four UNORM8 channels to float, c / 255 exactly (a correctly rounded division, as in the table).
-  __m128i b = _mm_cvtsi32_si128(int(p));
-  b = _mm_unpacklo_epi8(b, _mm_setzero_si128());
-  b = _mm_unpacklo_epi16(b, _mm_setzero_si128());
-  return _mm_div_ps(_mm_cvtepi32_ps(b), inv);
-}
-
 // Bilinear filtering of four lanes on one UNORM8 (non-sRGB) level, wrap modes other than
-// clampToBorder. out[lane] = RGBA of that lane.
-void bilinearBytesSse(const LevelView& lv, const Sampler& s, simd::qfloat sc, simd::qfloat tc,
-                      __m128 out[4]) {
+// clampToBorder, in structure-of-arrays form: the result's channel c holds the four lanes'
+// filtered codes. Per channel and lane this is exactly sampleLevelRef's
+// (w00 c00 + w10 c10) + (w01 c01 + w11 c11).
+glm::vec<4, simd::qfloat> bilinearBytesSse(const LevelView& lv, const Sampler& s, simd::qfloat sc,
+                                           simd::qfloat tc) {
   using simd::qfloat;
+  using simd::qint;
   const qfloat up = sc * qfloat(float(lv.width)) - qfloat(0.5f);
   const qfloat vp = tc * qfloat(float(lv.height)) - qfloat(0.5f);
   const qfloat fu = floor(up), fv = floor(vp);
   const qfloat a = up - fu, b = vp - fv;
   const qfloat ia = qfloat(1.0f) - a, ib = qfloat(1.0f) - b;
   const qfloat w00 = ia * ib, w10 = a * ib, w01 = ia * b, w11 = a * b;
-  alignas(16) float fw00[4], fw10[4], fw01[4], fw11[4], ffu[4], ffv[4];
-  w00.store(fw00);
-  w10.store(fw10);
-  w01.store(fw01);
-  w11.store(fw11);
-  fu.store(ffu);
-  fv.store(ffv);
+  // Integer texel coordinates; the clamp keeps absurd coordinates (and NaN, via max/min's operand
+  // order) inside int range, as toTexelInt does for the reference.
+  const qfloat lim(1073741824.0f);
+  const qint i0 = toInt(min(max(fu, -lim), lim)), j0 = toInt(min(max(fv, -lim), lim));
+  alignas(16) int32_t off[4][4];  // [corner][lane]
   const bool pot = (lv.width & (lv.width - 1)) == 0 && (lv.height & (lv.height - 1)) == 0;
-  const bool repeat = s.addressModeU == AddressMode::repeat && s.addressModeV == AddressMode::repeat;
-  const __m128 inv = _mm_set1_ps(255.0f);
-  for (int lane = 0; lane < 4; ++lane) {
-    int32_t i0 = toTexelInt(ffu[lane]), j0 = toTexelInt(ffv[lane]);
-    int32_t iw0, iw1, jw0, jw1;
-    if (pot && repeat) {
-      iw0 = i0 & (lv.width - 1);
-      iw1 = (i0 + 1) & (lv.width - 1);
-      jw0 = j0 & (lv.height - 1);
-      jw1 = (j0 + 1) & (lv.height - 1);
-    } else {
-      iw0 = wrap(s.addressModeU, i0, lv.width);
-      iw1 = wrap(s.addressModeU, i0 + 1, lv.width);
-      jw0 = wrap(s.addressModeV, j0, lv.height);
-      jw1 = wrap(s.addressModeV, j0 + 1, lv.height);
+  if (pot && s.addressModeU == AddressMode::repeat && s.addressModeV == AddressMode::repeat) {
+    const qint mx(lv.width - 1), my(lv.height - 1);
+    int shift = 0;
+    while ((1 << shift) < lv.width) ++shift;
+    const qint x0 = i0 & mx, x1 = (i0 + qint(1)) & mx;
+    const qint r0 = (j0 & my) << shift, r1 = ((j0 + qint(1)) & my) << shift;
+    (r0 + x0).store(off[0]);
+    (r0 + x1).store(off[1]);
+    (r1 + x0).store(off[2]);
+    (r1 + x1).store(off[3]);
+  } else {
+    alignas(16) int32_t ii[4], jj[4];
+    i0.store(ii);
+    j0.store(jj);
+    for (int lane = 0; lane < 4; ++lane) {
+      int32_t x0 = wrap(s.addressModeU, ii[lane], lv.width);
+      int32_t x1 = wrap(s.addressModeU, ii[lane] + 1, lv.width);
+      int32_t r0 = wrap(s.addressModeV, jj[lane], lv.height) * lv.width;
+      int32_t r1 = wrap(s.addressModeV, jj[lane] + 1, lv.height) * lv.width;
+      off[0][lane] = r0 + x0;
+      off[1][lane] = r0 + x1;
+      off[2][lane] = r1 + x0;
+      off[3][lane] = r1 + x1;
     }
-    const uint32_t* row0 = lv.bytes + size_t(jw0) * size_t(lv.width);
-    const uint32_t* row1 = lv.bytes + size_t(jw1) * size_t(lv.width);
-    __m128 c00 = decodeTexelSse(row0[iw0], inv), c10 = decodeTexelSse(row0[iw1], inv);
-    __m128 c01 = decodeTexelSse(row1[iw0], inv), c11 = decodeTexelSse(row1[iw1], inv);
-    __m128 t0 = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(fw00[lane]), c00),
-                           _mm_mul_ps(_mm_set1_ps(fw10[lane]), c10));
-    __m128 t1 = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(fw01[lane]), c01),
-                           _mm_mul_ps(_mm_set1_ps(fw11[lane]), c11));
-    out[lane] = _mm_add_ps(t0, t1);
   }
-}
-
-glm::vec<4, simd::qfloat> fromLanes(__m128 l0, __m128 l1, __m128 l2, __m128 l3) {
-  _MM_TRANSPOSE4_PS(l0, l1, l2, l3);
-  return {simd::qfloat(l0), simd::qfloat(l1), simd::qfloat(l2), simd::qfloat(l3)};
+  const uint32_t* t = lv.bytes;
+  auto gather = [&](const int32_t* o) {
+    return _mm_setr_epi32(int(t[o[0]]), int(t[o[1]]), int(t[o[2]]), int(t[o[3]]));
+  };
+  const __m128i c00 = gather(off[0]), c10 = gather(off[1]), c01 = gather(off[2]),
+                c11 = gather(off[3]);
+  const __m128i low = _mm_set1_epi32(0xff);
+  auto channel = [&](__m128i v, int ch) {
+    return qfloat(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(v, 8 * ch), low)));
+  };
+  glm::vec<4, qfloat> r;
+  for (int ch = 0; ch < 4; ++ch) {
+    r[ch] = (w00 * channel(c00, ch) + w10 * channel(c10, ch)) +
+            (w01 * channel(c01, ch) + w11 * channel(c11, ch));
+  }
+  return r;
 }
 
 template <class T>
@@ -231,16 +253,14 @@ glm::vec<4, simd::qfloat> sample2D(const Texture2D& tex, const Sampler& s, simd:
   if (!uniform || !fastFormat || !noBorder) return perLane(tex, s, u, v, lambda);
   LevelChoice c = chooseLevels(tex, s, l0);
   if (c.filter != Filter::linear) return perLane(tex, s, u, v, lambda);
-  __m128 hi[4];
-  bilinearBytesSse(view(tex, c.hi), s, u, v, hi);
+  glm::vec<4, simd::qfloat> r = bilinearBytesSse(view(tex, c.hi), s, u, v);
   if (c.lo != c.hi) {
-    __m128 lo[4];
-    bilinearBytesSse(view(tex, c.lo), s, u, v, lo);
-    const __m128 wd = _mm_set1_ps(c.delta), wh = _mm_set1_ps(1.0f - c.delta);
-    for (int lane = 0; lane < 4; ++lane)
-      hi[lane] = _mm_add_ps(_mm_mul_ps(wh, hi[lane]), _mm_mul_ps(wd, lo[lane]));
+    glm::vec<4, simd::qfloat> lo = bilinearBytesSse(view(tex, c.lo), s, u, v);
+    const simd::qfloat wd(c.delta), wh(1.0f - c.delta);
+    for (int ch = 0; ch < 4; ++ch) r[ch] = wh * r[ch] + wd * lo[ch];
   }
-  return fromLanes(hi[0], hi[1], hi[2], hi[3]);
+  const simd::qfloat div(255.0f);
+  return {r.x / div, r.y / div, r.z / div, r.w / div};
 }
 
 }  // namespace tessera::detail

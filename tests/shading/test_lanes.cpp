@@ -91,6 +91,11 @@ TEST(ExactMath, TranscendentalsAgreeWithLibmClosely) {
   EXPECT_NEAR(exact::pow(2.0, 0.5), std::sqrt(2.0), 1e-15);
   EXPECT_NEAR(exact::log2(10.0), std::log2(10.0), 1e-15);
   EXPECT_NEAR(exact::exp2(-3.3), std::exp2(-3.3), 1e-16);
+  for (double x = -20.0; x < 20.0; x += 0.0137) {
+    ASSERT_NEAR(exact::sin(x), std::sin(x), 2e-15) << x;
+    ASSERT_NEAR(exact::cos(x), std::cos(x), 2e-15) << x;
+  }
+  EXPECT_NEAR(exact::tan(0.5), std::tan(0.5), 1e-15);
 }
 
 TEST(Derivatives, OfKnownFunctionsOnAQuad) {

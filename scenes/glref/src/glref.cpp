@@ -457,8 +457,9 @@ std::string Context::Impl::create() {
                                  EGL_NONE};
     impl.context = eglCreateContext(impl.display, config, EGL_NO_CONTEXT, attributes);
     if (impl.context != EGL_NO_CONTEXT) break;
-    failures += " " + std::to_string(maj) + "." + std::to_string(min) + ": " +
-                eglErrorName(eglGetError()) + ";";
+    // Appended piece by piece: `" " + std::string` trips GCC 12's false -Wrestrict (PR 105329).
+    failures.append(" ").append(std::to_string(maj)).append(".").append(std::to_string(min));
+    failures.append(": ").append(eglErrorName(eglGetError())).append(";");
   }
   if (impl.context == EGL_NO_CONTEXT)
     return "eglCreateContext (OpenGL 4.5/4.3/3.3 core) failed:" + failures;

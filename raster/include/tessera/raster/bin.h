@@ -65,10 +65,11 @@ struct AssemblyParams {
 void assembleChunk(const AssemblyParams& params, const VertexStageOutput& vertices,
                    uint32_t first, uint32_t count, const TileGrid& grid, SetupChunk& out);
 
-/// Input assembly: expands a topology (and an optional index buffer) into a triangle list.
-/// Throws std::invalid_argument when an index is not below vertexCount (naming the position).
-std::vector<uint32_t> assembleTriangles(Topology topology, ProvokingVertex provoking,
-                                        IndexType indexType, const void* indices,
-                                        uint32_t count, uint32_t vertexCount);
+/// Input assembly: expands a topology (and an optional index buffer) into a triangle list in
+/// `out` (replacing its contents). Throws std::invalid_argument when an index is not below
+/// vertexCount (naming the position).
+void assembleTriangles(Topology topology, ProvokingVertex provoking, IndexType indexType,
+                       const void* indices, uint32_t count, uint32_t vertexCount,
+                       std::vector<uint32_t>& out);
 
 }  // namespace tessera

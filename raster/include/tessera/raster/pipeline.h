@@ -80,8 +80,20 @@ struct DrawPlan {
 
 DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride);
 
-/// Primitive assembly, setup and binning of all triangles, in parallel chunks.
-std::vector<SetupChunk> assembleAndBin(const DrawPlan& plan, const VertexStageOutput& vertices);
+/// Memory a draw needs between its stages. Kept per thread and reused by the next draw, so that
+/// a frame of many draws does not allocate (and page-fault) its buffers again each time.
+struct DrawScratch {
+  VertexStageOutput vertices;
+  std::vector<uint8_t> referenced;
+  std::vector<SetupChunk> chunks;
+  size_t chunkCount = 0;  // chunks in use by the current draw
+  std::vector<DrawStats> tileStats;
+};
+DrawScratch& drawScratch();
+
+/// Primitive assembly, setup and binning of all triangles, in parallel chunks
+/// (scratch.chunks[0 .. scratch.chunkCount)).
+void assembleAndBin(const DrawPlan& plan, DrawScratch& scratch);
 
 /// Converts output-image coordinates to window coordinates of the draw's convention.
 inline void outputToWindow(const TargetView& tv, int32_t x, int32_t y, int32_t& wx, int32_t& wy) {
@@ -90,8 +102,7 @@ inline void outputToWindow(const TargetView& tv, int32_t x, int32_t y, int32_t& 
 }
 
 template <class T, class VS, class FS, class Trace>
-DrawStats runTiles(const DrawPlan& plan, const std::vector<SetupChunk>& chunks, const FS& fs,
-                   Trace* trace) {
+DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Trace* trace) {
   using VF = std::invoke_result_t<const VS&, uint32_t, glm::vec4&>;
   using VT = typename varyings_of<VF>::template type<T>;
   static_assert(sizeof(VT) == sizeof(VF) * (sizeof(T) / sizeof(float)),
@@ -100,7 +111,10 @@ DrawStats runTiles(const DrawPlan& plan, const std::vector<SetupChunk>& chunks, 
   if constexpr (Trace::enabled) outputToWindow(plan.target, trace->x, trace->y, traceX, traceY);
 
   const TileGrid& grid = plan.grid;
-  std::vector<DrawStats> tileStats(size_t(grid.count()));
+  std::vector<DrawStats>& tileStats = scratch.tileStats;
+  tileStats.assign(size_t(grid.count()), DrawStats{});
+  const SetupChunk* chunks = scratch.chunks.data();
+  const size_t chunkCount = scratch.chunkCount;
   parallelFor(size_t(grid.count()), [&](size_t tile) {
     const int32_t tx = int32_t(tile) % grid.tilesX, ty = int32_t(tile) / grid.tilesX;
     PixelRect area;
@@ -110,7 +124,8 @@ DrawStats runTiles(const DrawPlan& plan, const std::vector<SetupChunk>& chunks, 
     area.y1 = std::min(grid.originY + (ty + 1) * kTileSize - 1, plan.bounds.y1);
     DrawStats& stats = tileStats[tile];
     QuadShader<T, VT, FS, Trace> shader(plan.shade, fs, plan.target, trace, traceX, traceY);
-    for (const SetupChunk& chunk : chunks) {
+    for (size_t c = 0; c < chunkCount; ++c) {
+      const SetupChunk& chunk = chunks[c];
       for (uint32_t i = chunk.binOffset[tile]; i < chunk.binOffset[tile + 1]; ++i) {
         const TriangleSetup& t = chunk.triangles[chunk.binItems[i]];
         rasterizeTriangle<T>(t, chunk.varyings.data() + t.varyings, area, shader, stats);
@@ -126,15 +141,17 @@ DrawStats runTiles(const DrawPlan& plan, const std::vector<SetupChunk>& chunks, 
 
 /// Runs the vertex functor on every vertex the triangle list references (in parallel), caching
 /// the results by index.
+/// Unreferenced vertices' slots are left as they are (never read).
 template <class VS>
-void runVertexStage(const VS& vs, uint32_t vertexCount, VertexStageOutput& out) {
+void runVertexStage(const VS& vs, uint32_t vertexCount, VertexStageOutput& out,
+                    std::vector<uint8_t>& referenced) {
   using VF = std::invoke_result_t<const VS&, uint32_t, glm::vec4&>;
   static_assert(std::is_trivially_copyable_v<VF> && sizeof(VF) % sizeof(float) == 0,
                 "vertex functors return a struct of floats");
   out.stride = uint32_t(sizeof(VF) / sizeof(float));
-  out.position.assign(vertexCount, glm::vec4(0.0f));
-  out.varyings.assign(size_t(vertexCount) * out.stride, 0.0f);
-  std::vector<uint8_t> referenced(vertexCount, 0);
+  out.position.resize(vertexCount);
+  out.varyings.resize(size_t(vertexCount) * out.stride);
+  referenced.assign(vertexCount, 0);
   for (uint32_t v : out.triangles) referenced[v] = 1;
   constexpr uint32_t kBlock = 1024;
   parallelFor((size_t(vertexCount) + kBlock - 1) / kBlock, [&](size_t block) {
@@ -156,28 +173,30 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
   using VF = std::invoke_result_t<const VS&, uint32_t, glm::vec4&>;
   const uint32_t count = call.indexType == IndexType::none ? call.vertexCount : call.indexCount;
   detail::DrawPlan plan = detail::planDraw(call, fb, uint32_t(sizeof(VF) / sizeof(float)));
-  VertexStageOutput vertices;
-  vertices.triangles = assembleTriangles(call.state.topology, call.state.raster.provokingVertex,
-                                         call.indexType, call.indices, count, call.vertexCount);
-  runVertexStage(vs, call.vertexCount, vertices);
+  detail::DrawScratch& scratch = detail::drawScratch();
+  VertexStageOutput& vertices = scratch.vertices;
+  vertices.primitiveId.clear();
+  assembleTriangles(call.state.topology, call.state.raster.provokingVertex, call.indexType,
+                    call.indices, count, call.vertexCount, vertices.triangles);
+  runVertexStage(vs, call.vertexCount, vertices, scratch.referenced);
   if constexpr (!std::is_same_v<Tess, NoTessellation>) {
     const uint32_t stride = vertices.stride;
     tess(vertices);
     if (vertices.stride != stride)
       throw std::logic_error("a tessellation stage must keep the varyings' layout");
   }
-  std::vector<SetupChunk> chunks = detail::assembleAndBin(plan, vertices);
+  detail::assembleAndBin(plan, scratch);
   DrawStats stats;
   if (simdEnabled()) {
-    stats = detail::runTiles<simd::qfloat, VS>(plan, chunks, fs, trace);
+    stats = detail::runTiles<simd::qfloat, VS>(plan, scratch, fs, trace);
   } else {
-    stats = detail::runTiles<scalar::qfloat, VS>(plan, chunks, fs, trace);
+    stats = detail::runTiles<scalar::qfloat, VS>(plan, scratch, fs, trace);
   }
   stats.triangles = vertices.triangles.size() / 3;
-  for (const SetupChunk& c : chunks) {
-    stats.clipped += c.clipped;
-    stats.dropped += c.dropped;
-    stats.setupTriangles += c.triangles.size();
+  for (size_t c = 0; c < scratch.chunkCount; ++c) {
+    stats.clipped += scratch.chunks[c].clipped;
+    stats.dropped += scratch.chunks[c].dropped;
+    stats.setupTriangles += scratch.chunks[c].triangles.size();
   }
   return stats;
 }

@@ -111,8 +111,8 @@ class QuadShader {
     T z = T(t.z0) + l1 * T(t.dz1) + l2 * T(t.dz2);
     z = min(max(z, T(st_.minDepth)), T(st_.maxDepth));
 
-    uint8_t* cpx[4];
-    float* dpx[4];
+    uint8_t* cpx[4] = {nullptr, nullptr, nullptr, nullptr};
+    float* dpx[4] = {nullptr, nullptr, nullptr, nullptr};
     lanePointers(qx, qy, mask, cpx, dpx);
 
     // Early depth.
@@ -192,7 +192,8 @@ class QuadShader {
   }
 
  private:
-  static unsigned popcount4(unsigned m) { return unsigned(__builtin_popcount(m & 15u)); }
+  // Baseline x86-64 has no popcnt instruction; a 16-entry table is faster than libgcc's call.
+  static unsigned popcount4(unsigned m) { return (0x4332322132212110ull >> ((m & 15u) * 4)) & 15u; }
 
   void lanePointers(int32_t qx, int32_t qy, unsigned mask, uint8_t* cpx[4], float* dpx[4]) const {
     // Uncovered lanes may lie outside the target (odd sizes, the bounds' edges): they point at the

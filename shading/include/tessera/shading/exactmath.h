@@ -15,5 +15,9 @@ double log2(double x);
 double exp2(double x);
 /// x^y for x >= 0 in double (x^0 = 1, 0^y = 0 for y > 0).
 double pow(double x, double y);
+/// sin, cos and tan in double, absolute error below 1e-15 for |x| < 1e6 (radians).
+double sin(double x);
+double cos(double x);
+double tan(double x);
 
 }  // namespace tessera::exact

@@ -1,0 +1,13 @@
+# Rendering loaded scenes: cameras, debug views, the default lit shading.
+add_library(tessera_render STATIC
+  src/camera.cpp
+  src/render.cpp
+)
+add_library(tessera::render ALIAS tessera_render)
+target_include_directories(tessera_render PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(tessera_render PUBLIC tessera_scenes tessera_raster tessera_shading tessera_flags)
+set_target_properties(tessera_render PROPERTIES EXPORT_NAME render OUTPUT_NAME tessera_render)
+install(TARGETS tessera_render EXPORT tesseraTargets)
+install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,45 @@
+// Cameras: view and projection matrices in either convention, computed without libm.
+//
+// The projections map to the convention's clip space: GL's depth -1..1 with y up, Vulkan's depth
+// 0..1 with y flipped (so that both conventions give the same upright picture for one camera).
+// They use tessera::exact::tan, not std::tan, so a camera gives the same matrix on every CPU.
+#pragma once
+
+#include <optional>
+
+#include <glm/glm.hpp>
+
+#include "tessera/raster/state.h"
+
+namespace tessera::scene {
+
+struct Scene;
+
+/// Right-handed perspective projection (glm::perspective's layout); zFar = 0 means infinite.
+glm::mat4 perspective(float fovyRadians, float aspect, float zNear, float zFar, Convention c);
+/// Right-handed orthographic projection for a view volume of half-extents xmag, ymag.
+glm::mat4 orthographic(float xmag, float ymag, float zNear, float zFar, Convention c);
+/// Right-handed look-at view matrix (glm::lookAt's).
+glm::mat4 lookAt(glm::vec3 eye, glm::vec3 centre, glm::vec3 up);
+
+/// How the user chose the camera (the CLI's --camera, --look-at, --fov, --near, --far).
+struct CameraChoice {
+  int index = -1;  ///< the Nth camera node in depth-first order; -1: the first, else automatic
+  std::optional<glm::vec3> eye, centre, up;  ///< --look-at
+  std::optional<float> fovDegrees, zNear, zFar;
+};
+
+struct ResolvedCamera {
+  glm::mat4 view{1.0f}, projection{1.0f};
+  glm::vec3 eye{0.0f};
+  float zNear = 0.1f, zFar = 100.0f;
+  bool orthographic = false;
+  const char* source = "automatic";  ///< "glTF camera", "look-at", "automatic"
+};
+
+/// Chooses the camera for a scene and an output aspect ratio. Throws std::invalid_argument when
+/// `choice.index` names a camera the scene does not have.
+ResolvedCamera resolveCamera(const Scene& scene, const CameraChoice& choice, float aspect,
+                             Convention convention);
+
+}  // namespace tessera::scene

@@ -1,0 +1,81 @@
+// Rendering a loaded glTF scene: its draws, debug views and the default lit shading.
+//
+// SceneRenderer turns a scene::Scene into tessera draws once (textures decoded and mipmapped,
+// samplers translated, cameras resolved) and then renders frames: clear, one draw per glTF
+// primitive in depth-first node order, done. Views replace shading with a debug output:
+//   uv         (fract(u), fract(v), 0, 1) of TEXCOORD_0, RGBA8 UNORM
+//   normal     normalize(world normal) * 0.5 + 0.5, RGBA8 UNORM
+//   depth      window depth as grey, RGBA8 UNORM
+//   primitive  RGB = gl_PrimitiveID + 1 as a 24-bit integer (R the low byte), background 0
+//   lod        textureQueryLod(baseColorTexture, uv).x / 8 as grey, RGBA8 UNORM
+//   basecolor  baseColorFactor x base colour texture x COLOR_0, opaque, RGBA8 sRGB
+//   overdraw   covered fragments per pixel before the depth test (render() leaves the counts in
+//              R of an RGBA32F target; overdrawColor() maps them to the documented ramp)
+// Without a view, the technique shades into an RGBA32F target (linear light).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tessera/raster/pipeline.h"
+#include "tessera/raster/state.h"
+#include "tessera/raster/target.h"
+#include "tessera/scenes/camera.h"
+#include "tessera/scenes/scene.h"
+#include "tessera/shading/sampler.h"
+#include "tessera/shading/texture.h"
+
+namespace tessera::scene {
+
+enum class View { shaded, uv, normal, depth, primitive, lod, basecolor, overdraw };
+/// "uv", "normal", ...; nullopt for an unknown name.
+std::optional<View> parseView(const std::string& name);
+const char* viewName(View v);
+
+struct RenderSettings {
+  int32_t width = 1280, height = 720;
+  Convention convention = Convention::vulkan;
+  std::optional<CullMode> cull;  ///< default: back-face culling unless the material is doubleSided
+  /// No sRGB anywhere: 8-bit textures are plain UNORM data and 8-bit views write RGBA8 UNORM.
+  bool linear = false;
+  View view = View::shaded;
+  std::string technique = "lit";
+  std::map<std::string, std::string> params;
+  CameraChoice camera;
+};
+
+/// The sampler a glTF sampler describes (undefined filters: linear, trilinear).
+tessera::Sampler toSampler(const scene::Sampler& s);
+
+/// A texture for a glTF image: 1 and 2 channel images are expanded to RGBA as luminance
+/// (and alpha); `srgb` decodes 8-bit colour data as sRGB.
+Texture2D toTexture(const Image& image, bool srgb);
+
+/// The colour ramp of the overdraw view: 0 black, 1 blue, 2 cyan, 3 green, 4 yellow, 5 orange,
+/// 6 red, 7 magenta, 8 or more white.
+glm::vec4 overdrawColor(float count);
+
+class SceneRenderer {
+ public:
+  /// Prepares the scene for rendering. Throws std::invalid_argument for bad settings (unknown
+  /// technique, missing camera) and std::runtime_error for a texture that cannot be used.
+  SceneRenderer(const Scene& scene, const RenderSettings& settings);
+  ~SceneRenderer();
+
+  /// The colour format frames are rendered into.
+  Format targetFormat() const;
+  const ResolvedCamera& camera() const;
+  uint64_t triangleCount() const;
+
+  /// Renders one frame into targets of the settings' size: clear, then every draw.
+  DrawStats render(ColorTarget& color, DepthTarget& depth) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tessera::scene
