@@ -15,4 +15,4 @@ target_link_libraries(tessera_shading PUBLIC glm::glm tessera_flags PRIVATE Open
 set_target_properties(tessera_shading PROPERTIES EXPORT_NAME shading OUTPUT_NAME tessera_shading)
 install(TARGETS tessera_shading EXPORT tesseraTargets)
 install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-include(extra_sources.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/extra_sources.cmake OPTIONAL)

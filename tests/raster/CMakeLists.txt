@@ -4,3 +4,8 @@ tessera_test(test_raster
   test_output_merger.cpp
   test_determinism.cpp
 )
+# Coverage against Mesa llvmpipe (skips where EGL gives no context).
+if(TARGET tessera_glref)
+  tessera_test(test_llvmpipe_coverage test_llvmpipe_coverage.cpp)
+  target_link_libraries(test_llvmpipe_coverage PRIVATE tessera_glref)
+endif()

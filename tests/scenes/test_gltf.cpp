@@ -40,7 +40,8 @@ const char* kRgbaPngBase64 =
     "lFTkSuQmCC";
 // 2x1 16-bit grey PNG with the values 1 and 65534.
 const char* kGray16PngBase64 =
-    "iVBORw0KGgoAAAANSUhEUgAAAAIAAAABEAAAAACB2fwVAAAADUlEQVR4nGNgYPz/DwADBAH/ZWZ7fQAAAABJRU5ErkJggg==";
+    "iVBORw0KGgoAAAANSUhEUgAAAAIAAAABEAAAAACB2fwVAAAADUlEQVR4nGNgYPz/DwADBAH/"
+    "ZWZ7fQAAAABJRU5ErkJggg==";
 
 std::string base64(const std::vector<uint8_t>& d) {
   static const char* a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -74,12 +75,18 @@ std::vector<uint8_t> unbase64(const std::string& s) {
   int bits = 0;
   for (char c : s) {
     int v;
-    if (c >= 'A' && c <= 'Z') v = c - 'A';
-    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') v = c - '0' + 52;
-    else if (c == '+') v = 62;
-    else if (c == '/') v = 63;
-    else break;
+    if (c >= 'A' && c <= 'Z')
+      v = c - 'A';
+    else if (c >= 'a' && c <= 'z')
+      v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9')
+      v = c - '0' + 52;
+    else if (c == '+')
+      v = 62;
+    else if (c == '/')
+      v = 63;
+    else
+      break;
     acc = acc << 6 | uint32_t(v);
     bits += 6;
     if (bits >= 8) {
@@ -142,7 +149,8 @@ struct TempDir {
 
 std::vector<uint8_t> readFile(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
-  return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)),
+                              std::istreambuf_iterator<char>());
 }
 
 json readJson(const std::string& path) {
@@ -178,7 +186,8 @@ bool hasWarning(const Scene& s, const std::string& needle) {
 
 void expectMat(const glm::mat4& a, const glm::mat4& b, float eps = 1e-5f) {
   for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) EXPECT_NEAR(a[c][r], b[c][r], eps) << "column " << c << " row " << r;
+    for (int r = 0; r < 4; ++r)
+      EXPECT_NEAR(a[c][r], b[c][r], eps) << "column " << c << " row " << r;
 }
 
 void expectVec(const glm::vec3& a, const glm::vec3& b, float eps = 1e-5f) {
@@ -236,7 +245,9 @@ TEST(GltfModels, BoxTextured) {
   EXPECT_EQ(img.type, Image::Type::u8);
   ASSERT_EQ(img.data.size(), 211u * 211u * 3u);
   // oiiotool -> PPM: pixel (77, 14) is blue (108,173,223), its mirror row (77, 196) green.
-  auto px = [&](int x, int y, int c) { return int(img.data[(size_t(y) * 211 + size_t(x)) * 3 + size_t(c)]); };
+  auto px = [&](int x, int y, int c) {
+    return int(img.data[(size_t(y) * 211 + size_t(x)) * 3 + size_t(c)]);
+  };
   EXPECT_EQ(px(77, 14, 0), 108);
   EXPECT_EQ(px(77, 14, 1), 173);
   EXPECT_EQ(px(77, 14, 2), 223);
@@ -248,7 +259,8 @@ TEST(GltfModels, BoxTextured) {
   ASSERT_EQ(s.nodes.size(), 2u);
   const json j = readJson(kModels + "/BoxTextured/BoxTextured.gltf");
   glm::mat4 expected;
-  for (int k = 0; k < 16; ++k) expected[k / 4][k % 4] = j["nodes"][0]["matrix"][size_t(k)].get<float>();
+  for (int k = 0; k < 16; ++k)
+    expected[k / 4][k % 4] = j["nodes"][0]["matrix"][size_t(k)].get<float>();
   expectMat(s.nodes[0].local, expected);
   EXPECT_FLOAT_EQ(s.nodes[0].local[1][2], -1.0f);
   expectMat(s.nodes[1].world, expected);
@@ -305,8 +317,8 @@ TEST(GltfModels, FlightHelmet) {
   EXPECT_EQ(sm.minFilter, 9987);
   EXPECT_EQ(sm.wrapS, 10497);
   EXPECT_EQ(sm.wrapT, 10497);
-  // oiiotool --info: all 512x512 (Bevy's downscale) but LensesMat_Normal, 32x32; LensesMat_BaseColor
-  // has 4 channels.
+  // oiiotool --info: all 512x512 (Bevy's downscale) but LensesMat_Normal, 32x32;
+  // LensesMat_BaseColor has 4 channels.
   for (size_t i = 0; i < 15; ++i) {
     const Image& img = s.images[i];
     EXPECT_EQ(img.uri, j["images"][i]["uri"].get<std::string>());
@@ -339,9 +351,12 @@ TEST(GltfModels, NormalTangentMirrorTest) {
   ASSERT_EQ(p.tangents.size(), 2770u);
   size_t plus = 0, minus = 0;
   for (const glm::vec4& t : p.tangents) {
-    if (t.w == 1.0f) ++plus;
-    else if (t.w == -1.0f) ++minus;
-    else ADD_FAILURE() << "tangent w " << t.w;
+    if (t.w == 1.0f)
+      ++plus;
+    else if (t.w == -1.0f)
+      ++minus;
+    else
+      ADD_FAILURE() << "tangent w " << t.w;
   }
   EXPECT_GT(plus, 0u);
   EXPECT_GT(minus, 0u) << "mirrored UVs need w = -1";
@@ -385,12 +400,14 @@ TEST(GltfModels, NormalTangentTest) {
 
 TEST(GltfModels, TextureSamplerAll14) {
   // From each Texture_Sampler_NN.gltf's "samplers" (and README.md's table).
-  struct Expect { int mag, min, s, t; };
+  struct Expect {
+    int mag, min, s, t;
+  };
   const Expect e[14] = {
-      {-1, -1, 10497, 10497}, {-1, -1, 10497, 33071}, {-1, -1, 10497, 33648},
-      {-1, -1, 33071, 10497}, {-1, -1, 33648, 10497}, {9728, -1, 10497, 10497},
-      {9729, -1, 10497, 10497}, {-1, 9728, 10497, 10497}, {-1, 9729, 10497, 10497},
-      {-1, 9984, 10497, 10497}, {-1, 9985, 10497, 10497}, {-1, 9986, 10497, 10497},
+      {-1, -1, 10497, 10497},   {-1, -1, 10497, 33071},    {-1, -1, 10497, 33648},
+      {-1, -1, 33071, 10497},   {-1, -1, 33648, 10497},    {9728, -1, 10497, 10497},
+      {9729, -1, 10497, 10497}, {-1, 9728, 10497, 10497},  {-1, 9729, 10497, 10497},
+      {-1, 9984, 10497, 10497}, {-1, 9985, 10497, 10497},  {-1, 9986, 10497, 10497},
       {-1, 9987, 10497, 10497}, {9728, 9728, 33071, 33071}};
   for (int i = 0; i < 14; ++i) {
     char name[64];
@@ -418,7 +435,9 @@ TEST(GltfModels, TextureSamplerAll14) {
 
 TEST(GltfModels, DuckFromShared) {
   const std::string path = kShared + "/Duck/Duck.gltf";
-  if (!fs::exists(path)) GTEST_SKIP() << "SKIPPED: " << path << " is absent (Duck is not copied into the project: SCEA licence)";
+  if (!fs::exists(path))
+    GTEST_SKIP() << "SKIPPED: " << path
+                 << " is absent (Duck is not copied into the project: SCEA licence)";
   const Scene s = loadGltf(path);
   // Duck.gltf: node 0 matrix = 0.01 scale, children [2, 1]; node 1 camera; node 2 mesh.
   ASSERT_EQ(s.draws.size(), 1u);
@@ -447,7 +466,9 @@ TEST(GltfModels, DuckFromShared) {
 
 TEST(GltfModels, DamagedHelmetFromShared) {
   const std::string path = kShared + "/DamagedHelmet/DamagedHelmet.glb";
-  if (!fs::exists(path)) GTEST_SKIP() << "SKIPPED: " << path << " is absent (DamagedHelmet is not copied into the project: CC BY-NC)";
+  if (!fs::exists(path))
+    GTEST_SKIP() << "SKIPPED: " << path
+                 << " is absent (DamagedHelmet is not copied into the project: CC BY-NC)";
   const Scene s = loadGltf(path);
   const Primitive& p = s.meshes[0].primitives[0];
   EXPECT_EQ(p.positions.size(), 14556u);
@@ -553,13 +574,14 @@ std::string handmadeJson() {
   for (uint8_t i : {5, 4, 3, 2, 1, 0}) b.u8(i);  // strip indices, u8
   b.align4();
   EXPECT_EQ(b.b.size(), 80u);
-  const uint16_t uv0[6][2] = {{0, 0}, {65535, 0}, {0, 65535}, {65535, 65535}, {32768, 16384}, {1, 2}};
+  const uint16_t uv0[6][2] = {{0, 0},         {65535, 0},     {0, 65535},
+                              {65535, 65535}, {32768, 16384}, {1, 2}};
   for (const auto& t : uv0) {
     b.u16(t[0]);
     b.u16(t[1]);
   }
   EXPECT_EQ(b.b.size(), 104u);
-  const uint8_t col[6][4] = {{255, 0, 0, 255}, {0, 255, 0, 128}, {51, 102, 153, 204},
+  const uint8_t col[6][4] = {{255, 0, 0, 255}, {0, 255, 0, 128},     {51, 102, 153, 204},
                              {0, 0, 0, 0},     {255, 255, 255, 255}, {1, 2, 3, 4}};
   for (const auto& c : col)
     for (uint8_t v : c) b.u8(v);
@@ -640,7 +662,8 @@ TEST(GltfHandmade, Everything) {
   expectVec(fan.positions[4], {0, 20, 0});
   expectVec(fan.positions[5], {1, 2, 0});
   ASSERT_EQ(fan.normals.size(), 6u);
-  for (size_t i = 0; i < 6; ++i) expectVec(fan.normals[i], i == 3 ? glm::vec3(0, 0, 1) : glm::vec3(0));
+  for (size_t i = 0; i < 6; ++i)
+    expectVec(fan.normals[i], i == 3 ? glm::vec3(0, 0, 1) : glm::vec3(0));
   EXPECT_EQ(fan.material, -1);
 
   // Non-indexed triangle list (mesh 1): 0..n-1.
@@ -735,8 +758,8 @@ TEST(GltfHandmade, Everything) {
   EXPECT_EQ(img.height, 2);
   EXPECT_EQ(img.channels, 4);
   EXPECT_EQ(img.type, Image::Type::u8);
-  EXPECT_EQ(img.data, (std::vector<uint8_t>{255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 255,
-                                            255, 255, 255, 0}));
+  EXPECT_EQ(img.data, (std::vector<uint8_t>{255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 255, 255,
+                                            255, 255, 0}));
   EXPECT_EQ(img.uri.rfind("data:image/png;base64,", 0), 0u);
 }
 
@@ -766,8 +789,9 @@ TEST(GltfHandmade, ImagePrecisionAndFiles) {
   dir.write("sub dir/rgba.png", unbase64(kRgbaPngBase64));
   json j = json::object();
   j["asset"] = json{{"version", "2.0"}};
-  j["images"] = json::array({json{{"uri", std::string("data:image/png;base64,") + kGray16PngBase64}},
-                             json{{"uri", "tiny.hdr"}}, json{{"uri", "sub%20dir/rgba.png"}}});
+  j["images"] =
+      json::array({json{{"uri", std::string("data:image/png;base64,") + kGray16PngBase64}},
+                   json{{"uri", "tiny.hdr"}}, json{{"uri", "sub%20dir/rgba.png"}}});
   const Scene s = loadGltf(dir.write("images.gltf", j.dump()));
   ASSERT_EQ(s.images.size(), 3u);
   const Image& g = s.images[0];
@@ -803,7 +827,8 @@ TEST(GltfHandmade, MaxImagePixels) {
   EXPECT_CONTAINS(msg, "211x211");
   opt = LoadOptions{};
   opt.maxTotalImagePixels = 100000;  // FlightHelmet: 14 x 512^2 + 32^2
-  EXPECT_CONTAINS(loadError(kModels + "/FlightHelmet/FlightHelmet.gltf", opt), "maxTotalImagePixels");
+  EXPECT_CONTAINS(loadError(kModels + "/FlightHelmet/FlightHelmet.gltf", opt),
+                  "maxTotalImagePixels");
 }
 
 // ------------------------------------------------------------------------------------------
@@ -830,7 +855,9 @@ json triangle(const std::vector<float>& pos = {0, 0, 0, 1, 0, 0, 0, 1, 0},
 struct Hostile : ::testing::Test {
   TempDir dir;
   /// Writes `j` as `name` and returns the loader's error message.
-  std::string errorOf(const std::string& name, const json& j) { return loadError(dir.write(name, j.dump())); }
+  std::string errorOf(const std::string& name, const json& j) {
+    return loadError(dir.write(name, j.dump()));
+  }
 };
 
 TEST_F(Hostile, ValidBaseLoads) {
@@ -840,10 +867,12 @@ TEST_F(Hostile, ValidBaseLoads) {
 }
 
 TEST_F(Hostile, TruncatedGlb) {
-  std::vector<uint8_t> glb = readFile(kModels + "/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
+  std::vector<uint8_t> glb =
+      readFile(kModels + "/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
   ASSERT_GT(glb.size(), 100000u);
   for (size_t cut : {size_t(5), size_t(16), size_t(1000), size_t(100000), glb.size() - 1}) {
-    const std::string msg = loadError(dir.write("cut.glb", std::vector<uint8_t>(glb.begin(), glb.begin() + long(cut))));
+    const std::string msg =
+        loadError(dir.write("cut.glb", std::vector<uint8_t>(glb.begin(), glb.begin() + long(cut))));
     EXPECT_CONTAINS(msg, "cut.glb");
     EXPECT_CONTAINS(msg, "GLB");
   }
@@ -852,7 +881,8 @@ TEST_F(Hostile, TruncatedGlb) {
 TEST_F(Hostile, GlbBinChunkLengthOverstated) {
   // tinygltf 2.7 checks the BIN chunk against the file size without its 8-byte header: this
   // chunk would read 8 bytes past the file if the loader did not check it first.
-  std::vector<uint8_t> glb = readFile(kModels + "/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
+  std::vector<uint8_t> glb =
+      readFile(kModels + "/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
   uint32_t jsonLen;
   std::memcpy(&jsonLen, glb.data() + 12, 4);
   const size_t at = 20 + jsonLen;
@@ -866,7 +896,8 @@ TEST_F(Hostile, GlbBinChunkLengthOverstated) {
 }
 
 TEST_F(Hostile, GlbBadVersionAndMagic) {
-  std::vector<uint8_t> glb = readFile(kModels + "/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
+  std::vector<uint8_t> glb =
+      readFile(kModels + "/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
   glb[4] = 1;
   EXPECT_CONTAINS(loadError(dir.write("v1.glb", glb)), "version 1");
   glb[0] = 'x';
@@ -874,14 +905,16 @@ TEST_F(Hostile, GlbBadVersionAndMagic) {
 }
 
 TEST_F(Hostile, CorruptJson) {
-  std::string msg = loadError(dir.write("corrupt.gltf", std::string(R"({"asset": {"version": "2.0"}, "nodes": [)")));
+  std::string msg = loadError(
+      dir.write("corrupt.gltf", std::string(R"({"asset": {"version": "2.0"}, "nodes": [)")));
   EXPECT_CONTAINS(msg, "corrupt.gltf");
   EXPECT_CONTAINS(msg, "JSON");
   msg = loadError(dir.write("empty.gltf", std::string()));
   EXPECT_CONTAINS(msg, "empty.gltf: JSON");
   EXPECT_CONTAINS(loadError(dir.write("array.gltf", std::string("[1, 2, 3]"))), "not an object");
   EXPECT_CONTAINS(loadError(dir.write("nover.gltf", std::string(R"({"asset": {}})"))), "asset");
-  EXPECT_CONTAINS(loadError(dir.write("v1.gltf", std::string(R"({"asset": {"version": "1.0"}})"))), "1.0");
+  EXPECT_CONTAINS(loadError(dir.write("v1.gltf", std::string(R"({"asset": {"version": "1.0"}})"))),
+                  "1.0");
 }
 
 TEST_F(Hostile, DeepNesting) {
@@ -983,16 +1016,19 @@ TEST_F(Hostile, IndicesOutOfRange) {
   EXPECT_CONTAINS(errorOf("attr.gltf", j), "accessor 9 does not exist");
   j = triangle();
   j["meshes"][0]["primitives"][0]["indices"] = 5;
-  EXPECT_CONTAINS(errorOf("indicesidx.gltf", j), "mesh 0 primitive 0 indices: accessor 5 does not exist");
+  EXPECT_CONTAINS(errorOf("indicesidx.gltf", j),
+                  "mesh 0 primitive 0 indices: accessor 5 does not exist");
   j = triangle();
   j["accessors"][1].erase("bufferView");
-  EXPECT_CONTAINS(errorOf("indicesview.gltf", j), "mesh 0 primitive 0 indices (accessor 1): has no bufferView");
+  EXPECT_CONTAINS(errorOf("indicesview.gltf", j),
+                  "mesh 0 primitive 0 indices (accessor 1): has no bufferView");
   j = triangle();
   j["accessors"][0]["bufferView"] = 12;
   EXPECT_CONTAINS(errorOf("accview.gltf", j), "accessor 0: bufferView 12 does not exist");
   j = triangle();
   j["materials"] = json::parse(R"([{"pbrMetallicRoughness": {"baseColorTexture": {"index": 2}}}])");
-  EXPECT_CONTAINS(errorOf("texture.gltf", j), "material 0 baseColorTexture: texture 2 does not exist");
+  EXPECT_CONTAINS(errorOf("texture.gltf", j),
+                  "material 0 baseColorTexture: texture 2 does not exist");
   j["textures"] = json::parse(R"([{"source": 4}, {}, {}])");
   EXPECT_CONTAINS(errorOf("source.gltf", j), "texture 0: source image 4 does not exist");
   j["textures"] = json::parse(R"([{"sampler": 1}, {}, {}])");
@@ -1012,7 +1048,8 @@ TEST_F(Hostile, IllegalComponentTypes) {
   EXPECT_EQ(s.meshes[0].primitives[0].positions.size(), 3u);
   j = triangle();
   j["accessors"][1]["componentType"] = 5122;  // SHORT indices
-  EXPECT_CONTAINS(errorOf("idxshort.gltf", j), "mesh 0 primitive 0 indices (accessor 1): componentType SHORT");
+  EXPECT_CONTAINS(errorOf("idxshort.gltf", j),
+                  "mesh 0 primitive 0 indices (accessor 1): componentType SHORT");
   j = triangle();
   j["accessors"][1]["componentType"] = 5124;  // INT is not a glTF 2.0 component type
   EXPECT_CONTAINS(errorOf("int.gltf", j), "accessor 1: componentType 5124");
@@ -1023,7 +1060,8 @@ TEST_F(Hostile, IllegalComponentTypes) {
   j["meshes"][0]["primitives"][0]["mode"] = 9;
   EXPECT_CONTAINS(errorOf("mode.gltf", j), "mesh 0 primitive 0: mode 9");
   j = triangle();
-  j["accessors"].push_back(json::parse(R"({"bufferView": 0, "componentType": 5126, "count": 2, "type": "VEC3"})"));
+  j["accessors"].push_back(
+      json::parse(R"({"bufferView": 0, "componentType": 5126, "count": 2, "type": "VEC3"})"));
   j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 2;
   EXPECT_CONTAINS(errorOf("count.gltf", j), "has 2 elements but POSITION has 3");
 }
@@ -1060,12 +1098,14 @@ TEST_F(Hostile, MissingExternalBin) {
   // A .bin that is too short, one that is a FIFO (must not block), a URL, an absolute path.
   dir.write("short.bin", std::string(10, '\0'));
   j["buffers"][0]["uri"] = "short.bin";
-  EXPECT_CONTAINS(errorOf("short.gltf", j), "buffer 0: 'short.bin' has 10 bytes but byteLength is 44");
+  EXPECT_CONTAINS(errorOf("short.gltf", j),
+                  "buffer 0: 'short.bin' has 10 bytes but byteLength is 44");
   ASSERT_EQ(mkfifo((dir.path / "fifo.bin").c_str(), 0600), 0);
   j["buffers"][0]["uri"] = "fifo.bin";
   EXPECT_CONTAINS(errorOf("fifo.gltf", j), "not a regular file");
   j["buffers"][0]["uri"] = "https://example.com/x.bin";
-  EXPECT_CONTAINS(errorOf("url.gltf", j), "buffer 0: URI 'https://example.com/x.bin' has the scheme 'https'");
+  EXPECT_CONTAINS(errorOf("url.gltf", j),
+                  "buffer 0: URI 'https://example.com/x.bin' has the scheme 'https'");
   j["buffers"][0]["uri"] = "/etc/passwd";
   EXPECT_CONTAINS(errorOf("abs.gltf", j), "absolute path");
   // A longer .bin is fine (glTF only needs byteLength bytes).
@@ -1081,7 +1121,8 @@ TEST_F(Hostile, MissingExternalBin) {
 TEST_F(Hostile, DataUriBuffers) {
   json j = triangle();
   j["buffers"][0]["byteLength"] = 48;
-  EXPECT_CONTAINS(errorOf("datalen.gltf", j), "buffer 0: data: URI holds 44 bytes but byteLength is 48");
+  EXPECT_CONTAINS(errorOf("datalen.gltf", j),
+                  "buffer 0: data: URI holds 44 bytes but byteLength is 48");
   j = triangle();
   j["buffers"][0]["uri"] = "data:application/octet-stream;base64,@@@@";
   EXPECT_CONTAINS(errorOf("datachar.gltf", j), "buffer 0: invalid base64");
@@ -1154,7 +1195,8 @@ TEST_F(Hostile, HugeImageHeaderFailsFast) {
     EXPECT_CONTAINS(msg, "maxImagePixels");
   }
   // The same PNG embedded as a data: URI.
-  j["images"] = json::array({json{{"uri", "data:image/png;base64," + base64(pngHeaderOnly(100000, 100000))}}});
+  j["images"] = json::array(
+      {json{{"uri", "data:image/png;base64," + base64(pngHeaderOnly(100000, 100000))}}});
   EXPECT_CONTAINS(errorOf("hugedata.gltf", j), "100000x100000");
 }
 
@@ -1163,7 +1205,9 @@ TEST_F(Hostile, UnsupportedRequiredExtension) {
   j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
   j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
   const std::string msg = errorOf("draco.gltf", j);
-  EXPECT_CONTAINS(msg, "draco.gltf: extensionsRequired: unsupported required extension 'KHR_draco_mesh_compression'");
+  EXPECT_CONTAINS(msg,
+                  "draco.gltf: extensionsRequired: unsupported required extension "
+                  "'KHR_draco_mesh_compression'");
   j.erase("extensionsRequired");  // used only: a warning
   const Scene s = loadGltf(dir.write("dracoused.gltf", j.dump()));
   EXPECT_TRUE(hasWarning(s, "KHR_draco_mesh_compression"));
@@ -1176,14 +1220,15 @@ TEST_F(Hostile, NanPositionLoadsWithWarning) {
   ASSERT_EQ(s.meshes[0].primitives[0].positions.size(), 3u);
   EXPECT_TRUE(std::isnan(s.meshes[0].primitives[0].positions[1].x)) << "kept";
   EXPECT_TRUE(hasWarning(s, "NaN")) << (s.warnings.empty() ? "" : s.warnings[0]);
-  expectVec(s.boundsMin, glm::vec3(0)) ;  // only the finite vertex counts
+  expectVec(s.boundsMin, glm::vec3(0));  // only the finite vertex counts
   expectVec(s.boundsMax, glm::vec3(0));
 }
 
 TEST_F(Hostile, HugeCountWithoutBufferViewDoesNotAllocate) {
   json j = triangle();
   // 50 million zero normals (600 MB) from a few bytes of JSON: over the decode budget.
-  j["accessors"].push_back(json::parse(R"({"componentType": 5126, "count": 50000000, "type": "VEC3"})"));
+  j["accessors"].push_back(
+      json::parse(R"({"componentType": 5126, "count": 50000000, "type": "VEC3"})"));
   j["accessors"][0]["count"] = 3;
   j["meshes"][0]["primitives"][0]["attributes"] = {{"POSITION", 2}};
   const std::string msg = errorOf("zeros.gltf", j);
@@ -1195,11 +1240,13 @@ TEST_F(Hostile, HugeCountWithoutBufferViewDoesNotAllocate) {
 
 TEST_F(Hostile, BadCamerasAndMaterials) {
   json j = triangle();
-  j["cameras"] = json::parse(R"([{"type": "perspective", "perspective": {"yfov": 0, "znear": 0.1}}])");
+  j["cameras"] =
+      json::parse(R"([{"type": "perspective", "perspective": {"yfov": 0, "znear": 0.1}}])");
   EXPECT_CONTAINS(errorOf("yfov.gltf", j), "camera 0: yfov");
   j["cameras"] = json::parse(R"([{"type": "fisheye"}])");
   EXPECT_CONTAINS(errorOf("fisheye.gltf", j), "camera 0: type \"fisheye\"");
-  j["cameras"] = json::parse(R"([{"type": "orthographic", "orthographic": {"xmag": 1, "ymag": 1, "znear": 1, "zfar": 0.5}}])");
+  j["cameras"] = json::parse(
+      R"([{"type": "orthographic", "orthographic": {"xmag": 1, "ymag": 1, "znear": 1, "zfar": 0.5}}])");
   EXPECT_CONTAINS(errorOf("ortho.gltf", j), "camera 0: zfar");
   j = triangle();
   j["materials"] = json::parse(R"([{"alphaMode": "CUTOUT"}])");

@@ -2,4 +2,4 @@ tessera_test(test_shading
   test_lanes.cpp
   test_sampler.cpp
 )
-include(extra_tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/extra_tests.cmake OPTIONAL)

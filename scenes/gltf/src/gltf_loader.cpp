@@ -17,9 +17,8 @@
 //     file, with the size from the header checked before pixels are read.
 #include <fcntl.h>
 #include <sys/stat.h>
-#include <unistd.h>
-
 #include <tiny_gltf.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -69,6 +68,22 @@ constexpr uint32_t kGlbMagic = 0x46546C67, kChunkJson = 0x4E4F534A, kChunkBin = 
 
 const std::set<std::string> kSupportedExtensions = {
     "KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_mesh_quantization"};
+
+int componentSize(int type) {
+  switch (type) {
+    case kByte:
+    case kUByte:
+      return 1;
+    case kShort:
+    case kUShort:
+      return 2;
+    case kUInt:
+    case kFloat:
+      return 4;
+    default:
+      return 0;
+  }
+}
 
 std::string idx(const char* what, size_t i) { return std::string(what) + " " + std::to_string(i); }
 
@@ -204,8 +219,8 @@ bool isDataUri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
 std::string shortUri(const std::string& uri) {
   if (!isDataUri(uri) || uri.size() <= 48) return uri;
   const size_t comma = uri.find(',');
-  return uri.substr(0, std::min<size_t>(comma == std::string::npos ? 40 : comma + 1, 64)) +
-         "...(" + std::to_string(uri.size()) + " characters)";
+  return uri.substr(0, std::min<size_t>(comma == std::string::npos ? 40 : comma + 1, 64)) + "...(" +
+         std::to_string(uri.size()) + " characters)";
 }
 
 /// Decodes a base64 data: URI. Returns false with `err` on malformed input.
@@ -238,11 +253,16 @@ bool decodeDataUri(const std::string& uri, std::vector<uint8_t>& out, std::strin
   for (size_t i = 0; i < n; ++i) {
     const char c = data[i];
     int v;
-    if (c >= 'A' && c <= 'Z') v = c - 'A';
-    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') v = c - '0' + 52;
-    else if (c == '+') v = 62;
-    else if (c == '/') v = 63;
+    if (c >= 'A' && c <= 'Z')
+      v = c - 'A';
+    else if (c >= 'a' && c <= 'z')
+      v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9')
+      v = c - '0' + 52;
+    else if (c == '+')
+      v = 62;
+    else if (c == '/')
+      v = 63;
     else {
       err = "invalid base64 character at offset " + std::to_string(i);
       return false;
@@ -306,8 +326,8 @@ bool noImageDecode(tinygltf::Image*, const int, std::string*, std::string*, int,
 
 struct AccessorInfo {
   int componentType = 0;
-  int components = 0;     // 1..16
-  int type = 0;           // TINYGLTF_TYPE_*
+  int components = 0;  // 1..16
+  int type = 0;        // TINYGLTF_TYPE_*
   bool normalized = false;
   size_t compSize = 0, elemSize = 0, stride = 0, count = 0;
   const uint8_t* base = nullptr;  // first element; nullptr: zeros (no bufferView)
@@ -327,7 +347,7 @@ class Loader {
  public:
   Loader(const std::string& path, const LoadOptions& opt) : file_(path), opt_(opt) {
     const size_t slash = path.find_last_of('/');
-    baseDir_ = slash == std::string::npos ? "" : path.substr(0, slash);
+    baseDir_ = slash == std::string::npos ? "" : slash == 0 ? "/" : path.substr(0, slash);
     out_.path = path;
   }
 
@@ -451,7 +471,8 @@ void Loader::checkGlb() {
   const size_t size = bytes_.size();
   const uint8_t* b = bytes_.data();
   if (size < 12)
-    fail("GLB header", "file is " + std::to_string(size) + " bytes, shorter than the 12-byte header");
+    fail("GLB header",
+         "file is " + std::to_string(size) + " bytes, shorter than the 12-byte header");
   const uint32_t version = le32(b + 4);
   if (version != 2) fail("GLB header", "version " + std::to_string(version) + " is not 2");
   const uint64_t length = le32(b + 8);
@@ -459,8 +480,8 @@ void Loader::checkGlb() {
     fail("GLB header", "header says " + std::to_string(length) + " bytes but the file has " +
                            std::to_string(size) + " (truncated?)");
   if (length < size)
-    warn("GLB header", std::to_string(size - length) +
-                           " bytes after the length given by the header are ignored");
+    warn("GLB header",
+         std::to_string(size - length) + " bytes after the length given by the header are ignored");
   if (length < 20) fail("GLB JSON chunk", "missing (the file ends after the header)");
   const uint64_t jsonLen = le32(b + 12);
   const uint32_t jsonType = le32(b + 16);
@@ -468,8 +489,8 @@ void Loader::checkGlb() {
     fail("GLB JSON chunk", "first chunk has type " + hex32(jsonType) + ", not JSON");
   if (jsonLen == 0) fail("GLB JSON chunk", "is empty");
   if (20 + jsonLen > length)
-    fail("GLB JSON chunk", "length " + std::to_string(jsonLen) +
-                               " runs past the end of the file (truncated?)");
+    fail("GLB JSON chunk",
+         "length " + std::to_string(jsonLen) + " runs past the end of the file (truncated?)");
   if (jsonLen % 4 != 0) warn("GLB JSON chunk", "length is not a multiple of 4");
   jsonOff_ = 20;
   jsonLen_ = size_t(jsonLen);
@@ -482,11 +503,12 @@ void Loader::checkGlb() {
     if (type != kChunkBin)
       fail("GLB chunk 1", "type " + hex32(type) + " is not BIN (unsupported chunk layout)");
     if (pos + 8 + binLen > length)
-      fail("GLB BIN chunk", "length " + std::to_string(binLen) + " runs past the end of the file (" +
+      fail("GLB BIN chunk", "length " + std::to_string(binLen) +
+                                " runs past the end of the file (" +
                                 std::to_string(length - pos - 8) + " bytes left; truncated?)");
     if (binLen < 4) fail("GLB BIN chunk", "is empty or shorter than 4 bytes");
-    if (binLen % 4 != 0) fail("GLB BIN chunk", "length " + std::to_string(binLen) +
-                                                   " is not a multiple of 4");
+    if (binLen % 4 != 0)
+      fail("GLB BIN chunk", "length " + std::to_string(binLen) + " is not a multiple of 4");
     if (pos + 8 + binLen < length) warn("GLB", "chunks after the BIN chunk are ignored");
     hasBin_ = true;
     binLen_ = size_t(binLen);
@@ -501,9 +523,12 @@ void Loader::parseJson() {
   for (size_t i = 0; i < jsonLen_; ++i) {
     const char c = text[i];
     if (inString) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') inString = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        inString = false;
     } else if (c == '"') {
       inString = true;
     } else if (c == '[' || c == '{') {
@@ -599,13 +624,13 @@ void Loader::checkIntProp(const json& o, const char* key, const std::string& el,
     return;
   }
   if (!it->is_number_integer() ||
-      (it->is_number_unsigned() ? it->get<uint64_t>() > uint64_t(kMaxIndex)
-                                : (it->get<int64_t>() > kMaxIndex || it->get<int64_t>() < -kMaxIndex)))
+      (it->is_number_unsigned()
+           ? it->get<uint64_t>() > uint64_t(kMaxIndex)
+           : (it->get<int64_t>() > kMaxIndex || it->get<int64_t>() < -kMaxIndex)))
     fail(el, std::string("'") + key + "' is " + it->dump() + ", not an integer");
 }
 
-void Loader::checkNumberProp(const json& o, const char* key, const std::string& el,
-                             bool required) {
+void Loader::checkNumberProp(const json& o, const char* key, const std::string& el, bool required) {
   const auto it = o.find(key);
   if (it == o.end()) {
     if (required) fail(el, std::string("'") + key + "' is missing");
@@ -615,8 +640,7 @@ void Loader::checkNumberProp(const json& o, const char* key, const std::string& 
     fail(el, std::string("'") + key + "' is " + it->dump() + ", not a finite number");
 }
 
-void Loader::checkStringProp(const json& o, const char* key, const std::string& el,
-                             bool required) {
+void Loader::checkStringProp(const json& o, const char* key, const std::string& el, bool required) {
   const auto it = o.find(key);
   if (it == o.end()) {
     if (required) fail(el, std::string("'") + key + "' is missing");
@@ -631,8 +655,7 @@ void Loader::checkBoolProp(const json& o, const char* key, const std::string& el
     fail(el, std::string("'") + key + "' is not true or false");
 }
 
-void Loader::checkNumberArrayProp(const json& o, const char* key, const std::string& el,
-                                  size_t n) {
+void Loader::checkNumberArrayProp(const json& o, const char* key, const std::string& el, size_t n) {
   const auto it = o.find(key);
   if (it == o.end()) return;
   if (!it->is_array() || (n != 0 && it->size() != n))
@@ -653,8 +676,7 @@ void Loader::checkIndexArrayProp(const json& o, const char* key, const std::stri
       fail(el, std::string("'") + key + "' holds " + v.dump() + ", not an index");
 }
 
-void Loader::checkObjectProp(const json& o, const char* key, const std::string& el,
-                             bool required) {
+void Loader::checkObjectProp(const json& o, const char* key, const std::string& el, bool required) {
   const auto it = o.find(key);
   if (it == o.end()) {
     if (required) fail(el, std::string("'") + key + "' is missing");
@@ -689,10 +711,9 @@ void Loader::checkTextureInfo(const json& o, const char* key, const std::string&
 
 /// Presence and type of every property the loader uses (ranges come later, on the model).
 void Loader::checkSchema() {
-  static const char* topArrays[] = {"accessors", "animations", "buffers", "bufferViews",
-                                    "cameras",   "images",     "materials", "meshes",
-                                    "nodes",     "samplers",   "scenes",    "skins",
-                                    "textures"};
+  static const char* topArrays[] = {"accessors", "animations", "buffers", "bufferViews", "cameras",
+                                    "images",    "materials",  "meshes",  "nodes",       "samplers",
+                                    "scenes",    "skins",      "textures"};
   for (const char* key : topArrays) {
     const json& a = arrayMember(j_, key, "JSON");
     for (size_t i = 0; i < a.size(); ++i) {
@@ -718,6 +739,9 @@ void Loader::checkSchema() {
     checkUIntProp(views[i], "byteLength", el, true, 1);
     checkUIntProp(views[i], "byteStride", el, false);
     checkIntProp(views[i], "target", el, false);
+    const uint64_t stride = views[i].value("byteStride", uint64_t(0));
+    if (views[i].contains("byteStride") && (stride < 4 || stride > 252 || stride % 4 != 0))
+      fail(el, "byteStride " + std::to_string(stride) + " is not a multiple of 4 in 4..252");
   }
   const json& accessors = arrayMember(j_, "accessors", "JSON");
   for (size_t i = 0; i < accessors.size(); ++i) {
@@ -729,6 +753,13 @@ void Loader::checkSchema() {
     checkBoolProp(a, "normalized", el);
     checkUIntProp(a, "count", el, true);
     checkStringProp(a, "type", el, true);
+    const int ct = a["componentType"].get<int>();
+    if (componentSize(ct) == 0)
+      fail(el, "componentType " + std::to_string(ct) + " is not valid in glTF 2.0");
+    static const std::set<std::string> types = {"SCALAR", "VEC2", "VEC3", "VEC4",
+                                                "MAT2",   "MAT3", "MAT4"};
+    if (!types.count(a["type"].get<std::string>()))
+      fail(el, "type \"" + a["type"].get<std::string>() + "\" is not valid");
     checkNumberArrayProp(a, "min", el, 0);
     checkNumberArrayProp(a, "max", el, 0);
     checkObjectProp(a, "sparse", el, false);
@@ -794,7 +825,8 @@ void Loader::checkSchema() {
     checkNumberArrayProp(n, "weights", el, 0);
   }
   const json& scenes = arrayMember(j_, "scenes", "JSON");
-  for (size_t i = 0; i < scenes.size(); ++i) checkIndexArrayProp(scenes[i], "nodes", idx("scene", i));
+  for (size_t i = 0; i < scenes.size(); ++i)
+    checkIndexArrayProp(scenes[i], "nodes", idx("scene", i));
   const json& cameras = arrayMember(j_, "cameras", "JSON");
   for (size_t i = 0; i < cameras.size(); ++i) {
     const std::string el = idx("camera", i);
@@ -849,7 +881,8 @@ void Loader::checkSchema() {
     const uint64_t buffer = v["buffer"].get<uint64_t>();
     const std::string ve = idx("bufferView", view);
     if (buffer >= buffers.size()) fail(ve, "buffer " + std::to_string(buffer) + " does not exist");
-    const uint64_t offset = v.value("byteOffset", uint64_t(0)), length = v["byteLength"].get<uint64_t>();
+    const uint64_t offset = v.value("byteOffset", uint64_t(0)),
+                   length = v["byteLength"].get<uint64_t>();
     const uint64_t size = buffers[buffer]["byteLength"].get<uint64_t>();
     if (offset > size || length > size - offset)
       fail(ve, "byteOffset " + std::to_string(offset) + " + byteLength " + std::to_string(length) +
@@ -918,17 +951,21 @@ std::string uriProblem(const std::string& uri) {
       return "URI '" + uri.substr(0, 80) + "' has the scheme '" + uri.substr(0, i) +
              "': only relative file paths and data: URIs are supported";
   }
-  if (uri[0] == '/') return "URI '" + uri + "' is an absolute path: only relative paths are supported";
+  if (uri[0] == '/')
+    return "URI '" + uri + "' is an absolute path: only relative paths are supported";
   if (percentDecode(uri).find('\0') != std::string::npos) return "URI contains a NUL character";
   return "";
 }
 
 void Loader::checkBuffersAndRegister() {
   const json& buffers = arrayMember(j_, "buffers", "JSON");
-  static const char* tinygltfDataPrefixes[] = {
-      "data:application/octet-stream;base64,", "data:application/gltf-buffer;base64,",
-      "data:image/jpeg;base64,", "data:image/png;base64,", "data:image/bmp;base64,",
-      "data:image/gif;base64,", "data:text/plain;base64,"};
+  static const char* tinygltfDataPrefixes[] = {"data:application/octet-stream;base64,",
+                                               "data:application/gltf-buffer;base64,",
+                                               "data:image/jpeg;base64,",
+                                               "data:image/png;base64,",
+                                               "data:image/bmp;base64,",
+                                               "data:image/gif;base64,",
+                                               "data:text/plain;base64,"};
   for (size_t i = 0; i < buffers.size(); ++i) {
     const std::string el = idx("buffer", i);
     const uint64_t byteLength = buffers[i]["byteLength"].get<uint64_t>();
@@ -937,8 +974,8 @@ void Loader::checkBuffersAndRegister() {
       if (i != 0) fail(el, "has no uri (only buffer 0 may use the GLB's BIN chunk)");
       if (!hasBin_) fail(el, "has no uri and the GLB has no BIN chunk");
       if (byteLength > binLen_)
-        fail(el, "byteLength " + std::to_string(byteLength) + " is larger than the GLB's BIN chunk (" +
-                     std::to_string(binLen_) + " bytes)");
+        fail(el, "byteLength " + std::to_string(byteLength) +
+                     " is larger than the GLB's BIN chunk (" + std::to_string(binLen_) + " bytes)");
       continue;
     }
     const std::string uri = buffers[i]["uri"].get<std::string>();
@@ -994,8 +1031,9 @@ void Loader::runTinygltf() {
       ok = loader.LoadBinaryFromMemory(&m_, &err, &warn, bytes_.data(), unsigned(glbLength_),
                                        baseDir_);
     else
-      ok = loader.LoadASCIIFromString(&m_, &err, &warn, reinterpret_cast<const char*>(bytes_.data()),
-                                      unsigned(bytes_.size()), baseDir_);
+      ok =
+          loader.LoadASCIIFromString(&m_, &err, &warn, reinterpret_cast<const char*>(bytes_.data()),
+                                     unsigned(bytes_.size()), baseDir_);
   } catch (const std::bad_alloc&) {
     fail("glTF", "out of memory while parsing");
   } catch (const std::exception& e) {
@@ -1049,40 +1087,43 @@ void Loader::validateBufferViews() {
   }
 }
 
-int componentSize(int type) {
-  switch (type) {
-    case kByte:
-    case kUByte: return 1;
-    case kShort:
-    case kUShort: return 2;
-    case kUInt:
-    case kFloat: return 4;
-    default: return 0;
-  }
-}
-
 const char* componentName(int type) {
   switch (type) {
-    case kByte: return "BYTE";
-    case kUByte: return "UNSIGNED_BYTE";
-    case kShort: return "SHORT";
-    case kUShort: return "UNSIGNED_SHORT";
-    case kUInt: return "UNSIGNED_INT";
-    case kFloat: return "FLOAT";
-    default: return "invalid";
+    case kByte:
+      return "BYTE";
+    case kUByte:
+      return "UNSIGNED_BYTE";
+    case kShort:
+      return "SHORT";
+    case kUShort:
+      return "UNSIGNED_SHORT";
+    case kUInt:
+      return "UNSIGNED_INT";
+    case kFloat:
+      return "FLOAT";
+    default:
+      return "invalid";
   }
 }
 
 const char* typeName(int type) {
   switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-    case TINYGLTF_TYPE_VEC2: return "VEC2";
-    case TINYGLTF_TYPE_VEC3: return "VEC3";
-    case TINYGLTF_TYPE_VEC4: return "VEC4";
-    case TINYGLTF_TYPE_MAT2: return "MAT2";
-    case TINYGLTF_TYPE_MAT3: return "MAT3";
-    case TINYGLTF_TYPE_MAT4: return "MAT4";
-    default: return "invalid";
+    case TINYGLTF_TYPE_SCALAR:
+      return "SCALAR";
+    case TINYGLTF_TYPE_VEC2:
+      return "VEC2";
+    case TINYGLTF_TYPE_VEC3:
+      return "VEC3";
+    case TINYGLTF_TYPE_VEC4:
+      return "VEC4";
+    case TINYGLTF_TYPE_MAT2:
+      return "MAT2";
+    case TINYGLTF_TYPE_MAT3:
+      return "MAT3";
+    case TINYGLTF_TYPE_MAT4:
+      return "MAT4";
+    default:
+      return "invalid";
   }
 }
 
@@ -1098,14 +1139,29 @@ void Loader::validateAccessors() {
       fail(el, "componentType " + std::to_string(a.componentType) + " is not valid in glTF 2.0");
     int columns = 1, rows = 0;
     switch (a.type) {
-      case TINYGLTF_TYPE_SCALAR: rows = 1; break;
-      case TINYGLTF_TYPE_VEC2: rows = 2; break;
-      case TINYGLTF_TYPE_VEC3: rows = 3; break;
-      case TINYGLTF_TYPE_VEC4: rows = 4; break;
-      case TINYGLTF_TYPE_MAT2: rows = columns = 2; break;
-      case TINYGLTF_TYPE_MAT3: rows = columns = 3; break;
-      case TINYGLTF_TYPE_MAT4: rows = columns = 4; break;
-      default: fail(el, "type " + std::to_string(a.type) + " is not valid");
+      case TINYGLTF_TYPE_SCALAR:
+        rows = 1;
+        break;
+      case TINYGLTF_TYPE_VEC2:
+        rows = 2;
+        break;
+      case TINYGLTF_TYPE_VEC3:
+        rows = 3;
+        break;
+      case TINYGLTF_TYPE_VEC4:
+        rows = 4;
+        break;
+      case TINYGLTF_TYPE_MAT2:
+        rows = columns = 2;
+        break;
+      case TINYGLTF_TYPE_MAT3:
+        rows = columns = 3;
+        break;
+      case TINYGLTF_TYPE_MAT4:
+        rows = columns = 4;
+        break;
+      default:
+        fail(el, "type " + std::to_string(a.type) + " is not valid");
     }
     info.type = a.type;
     info.components = rows * columns;
@@ -1164,16 +1220,17 @@ void Loader::validateSparse(size_t i, const tinygltf::Accessor& a, AccessorInfo&
     if (offset < 0) fail(el, std::string(what) + " byteOffset is negative");
     const auto& v = m_.bufferViews[size_t(view)];
     if (uint64_t(offset) + bytes > v.byteLength)
-      fail(el, std::string(what) + ": " + std::to_string(s.count) + " entries run past bufferView " +
-                   std::to_string(view) + " (" + std::to_string(v.byteLength) + " bytes)");
+      fail(el, std::string(what) + ": " + std::to_string(s.count) +
+                   " entries run past bufferView " + std::to_string(view) + " (" +
+                   std::to_string(v.byteLength) + " bytes)");
     return m_.buffers[size_t(v.buffer)].data.data() + v.byteOffset + size_t(offset);
   };
   info.sparseCount = size_t(s.count);
   info.sparseIndexType = it;
   info.sparseIndices = range(s.indices.bufferView, s.indices.byteOffset,
                              uint64_t(s.count) * uint64_t(componentSize(it)), "indices");
-  info.sparseValues = range(s.values.bufferView, s.values.byteOffset,
-                            uint64_t(s.count) * info.elemSize, "values");
+  info.sparseValues =
+      range(s.values.bufferView, s.values.byteOffset, uint64_t(s.count) * info.elemSize, "values");
   uint64_t previous = 0;
   bool increasing = true;
   for (size_t k = 0; k < info.sparseCount; ++k) {
@@ -1203,7 +1260,8 @@ void Loader::convertSamplersTexturesImages() {
       fail(el, "minFilter " + std::to_string(s.minFilter) + " is not a valid filter");
     for (int w : {s.wrapS, s.wrapT})
       if (w != 33071 && w != 33648 && w != 10497)
-        fail(el, "wrap mode " + std::to_string(w) + " is not CLAMP_TO_EDGE, MIRRORED_REPEAT or REPEAT");
+        fail(el,
+             "wrap mode " + std::to_string(w) + " is not CLAMP_TO_EDGE, MIRRORED_REPEAT or REPEAT");
     samplers_[i] = Sampler{s.magFilter, s.minFilter, s.wrapS, s.wrapT};
   }
   for (size_t i = 0; i < m_.textures.size(); ++i) {
@@ -1276,7 +1334,8 @@ TextureRef Loader::textureRef(int index, int texCoord, double scale,
   }
   const int used = r.transform && r.transform->texCoord >= 0 ? r.transform->texCoord : r.texCoord;
   if (used > 1)
-    warn(el, "uses TEXCOORD_" + std::to_string(used) + " (only TEXCOORD_0 and TEXCOORD_1 are loaded)");
+    warn(el,
+         "uses TEXCOORD_" + std::to_string(used) + " (only TEXCOORD_0 and TEXCOORD_1 are loaded)");
   return r;
 }
 
@@ -1303,23 +1362,28 @@ void Loader::convertMaterials() {
     else if (!g.emissiveFactor.empty())
       fail(el, "emissiveFactor does not have 3 numbers");
     if (clamped) warn(el, "factors outside 0..1 were clamped");
-    mat.baseColorTexture = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, 1.0,
-                                      pbr.baseColorTexture.extensions, el + " baseColorTexture");
+    mat.baseColorTexture =
+        textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, 1.0,
+                   pbr.baseColorTexture.extensions, el + " baseColorTexture");
     mat.metallicRoughnessTexture =
         textureRef(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, 1.0,
                    pbr.metallicRoughnessTexture.extensions, el + " metallicRoughnessTexture");
-    mat.normalTexture = textureRef(g.normalTexture.index, g.normalTexture.texCoord,
-                                   g.normalTexture.scale, g.normalTexture.extensions,
-                                   el + " normalTexture");
+    mat.normalTexture =
+        textureRef(g.normalTexture.index, g.normalTexture.texCoord, g.normalTexture.scale,
+                   g.normalTexture.extensions, el + " normalTexture");
     mat.occlusionTexture = textureRef(g.occlusionTexture.index, g.occlusionTexture.texCoord,
                                       g.occlusionTexture.strength, g.occlusionTexture.extensions,
                                       el + " occlusionTexture");
     mat.emissiveTexture = textureRef(g.emissiveTexture.index, g.emissiveTexture.texCoord, 1.0,
                                      g.emissiveTexture.extensions, el + " emissiveTexture");
-    if (g.alphaMode == "OPAQUE") mat.alphaMode = AlphaMode::opaque;
-    else if (g.alphaMode == "MASK") mat.alphaMode = AlphaMode::mask;
-    else if (g.alphaMode == "BLEND") mat.alphaMode = AlphaMode::blend;
-    else fail(el, "alphaMode \"" + g.alphaMode + "\" is not OPAQUE, MASK or BLEND");
+    if (g.alphaMode == "OPAQUE")
+      mat.alphaMode = AlphaMode::opaque;
+    else if (g.alphaMode == "MASK")
+      mat.alphaMode = AlphaMode::mask;
+    else if (g.alphaMode == "BLEND")
+      mat.alphaMode = AlphaMode::blend;
+    else
+      fail(el, "alphaMode \"" + g.alphaMode + "\" is not OPAQUE, MASK or BLEND");
     if (!(g.alphaCutoff >= 0.0)) fail(el, "alphaCutoff is negative");
     mat.alphaCutoff = float(g.alphaCutoff);
     mat.doubleSided = g.doubleSided;
@@ -1343,7 +1407,8 @@ void Loader::convertCameras() {
     if (g.type == "perspective") {
       const auto& p = g.perspective;
       c.type = Camera::Type::perspective;
-      if (!(p.yfov > 0.0) || !(p.yfov < 3.15)) fail(el, "yfov " + std::to_string(p.yfov) + " is not in (0, pi)");
+      if (!(p.yfov > 0.0) || !(p.yfov < 3.15))
+        fail(el, "yfov " + std::to_string(p.yfov) + " is not in (0, pi)");
       if (!(p.znear > 0.0)) fail(el, "znear must be > 0");
       if (p.zfar != 0.0 && !(p.zfar > p.znear)) fail(el, "zfar must be greater than znear");
       if (p.aspectRatio < 0.0) fail(el, "aspectRatio is negative");
@@ -1396,7 +1461,8 @@ void Loader::validateNodes() {
       parent_[size_t(c)] = int(i);
     }
     if (!g.matrix.empty() && g.matrix.size() != 16) fail(el, "matrix does not have 16 numbers");
-    if (!g.translation.empty() && g.translation.size() != 3) fail(el, "translation does not have 3 numbers");
+    if (!g.translation.empty() && g.translation.size() != 3)
+      fail(el, "translation does not have 3 numbers");
     if (!g.rotation.empty() && g.rotation.size() != 4) fail(el, "rotation does not have 4 numbers");
     if (!g.scale.empty() && g.scale.size() != 3) fail(el, "scale does not have 3 numbers");
     Node& out = out_.nodes[i];
@@ -1420,12 +1486,14 @@ void Loader::validateNodes() {
         const double len = std::sqrt(x * x + y * y + z * z + w * w);
         if (!(len > 1e-6) || !std::isfinite(len))
           fail(el, "rotation is not a unit quaternion (length " + std::to_string(len) + ")");
-        if (std::abs(len - 1.0) > 1e-3) warn(el, "rotation quaternion is not unit length: normalized");
+        if (std::abs(len - 1.0) > 1e-3)
+          warn(el, "rotation quaternion is not unit length: normalized");
         const glm::quat q(float(w / len), float(x / len), float(y / len), float(z / len));
         r = glm::mat4_cast(q);
       }
       if (g.scale.size() == 3)
-        s = glm::scale(glm::mat4(1), glm::vec3(float(g.scale[0]), float(g.scale[1]), float(g.scale[2])));
+        s = glm::scale(glm::mat4(1),
+                       glm::vec3(float(g.scale[0]), float(g.scale[1]), float(g.scale[2])));
       out.local = t * r * s;
     }
   }
@@ -1486,20 +1554,24 @@ float readComponent(const uint8_t* p, int type, bool normalized) {
       const int8_t v = int8_t(p[0]);
       return normalized ? std::max(float(v) / 127.0f, -1.0f) : float(v);
     }
-    case kUByte: return normalized ? float(p[0]) / 255.0f : float(p[0]);
+    case kUByte:
+      return normalized ? float(p[0]) / 255.0f : float(p[0]);
     case kShort: {
       const int16_t v = int16_t(le16(p));
       return normalized ? std::max(float(v) / 32767.0f, -1.0f) : float(v);
     }
-    case kUShort: return normalized ? float(le16(p)) / 65535.0f : float(le16(p));
-    case kUInt: return float(le32(p));
+    case kUShort:
+      return normalized ? float(le16(p)) / 65535.0f : float(le16(p));
+    case kUInt:
+      return float(le32(p));
     case kFloat: {
       const uint32_t bits = le32(p);
       float f;
       std::memcpy(&f, &bits, 4);
       return f;
     }
-    default: return 0.0f;
+    default:
+      return 0.0f;
   }
 }
 
@@ -1513,14 +1585,18 @@ std::vector<V> Loader::readVectors(int index, const std::string& el) {
   if (a.base)
     for (size_t i = 0; i < a.count; ++i) {
       const uint8_t* e = a.base + i * a.stride;
-      for (int c = 0; c < n; ++c) out[i][c] = readComponent(e + size_t(c) * a.compSize, a.componentType, a.normalized);
+      for (int c = 0; c < n; ++c)
+        out[i][c] = readComponent(e + size_t(c) * a.compSize, a.componentType, a.normalized);
     }
   const size_t isz = size_t(componentSize(a.sparseIndexType));
   for (size_t k = 0; k < a.sparseCount; ++k) {
     const uint8_t* p = a.sparseIndices + k * isz;
-    const size_t target = a.sparseIndexType == kUByte ? *p : a.sparseIndexType == kUShort ? le16(p) : le32(p);
+    const size_t target = a.sparseIndexType == kUByte    ? *p
+                          : a.sparseIndexType == kUShort ? le16(p)
+                                                         : le32(p);
     const uint8_t* e = a.sparseValues + k * a.elemSize;
-    for (int c = 0; c < n; ++c) out[target][c] = readComponent(e + size_t(c) * a.compSize, a.componentType, a.normalized);
+    for (int c = 0; c < n; ++c)
+      out[target][c] = readComponent(e + size_t(c) * a.compSize, a.componentType, a.normalized);
   }
   return out;
 }
@@ -1537,7 +1613,9 @@ std::vector<uint32_t> Loader::readIndices(int index, const std::string& el) {
   const size_t isz = size_t(componentSize(a.sparseIndexType));
   for (size_t k = 0; k < a.sparseCount; ++k) {
     const uint8_t* p = a.sparseIndices + k * isz;
-    const size_t target = a.sparseIndexType == kUByte ? *p : a.sparseIndexType == kUShort ? le16(p) : le32(p);
+    const size_t target = a.sparseIndexType == kUByte    ? *p
+                          : a.sparseIndexType == kUShort ? le16(p)
+                                                         : le32(p);
     out[target] = get(a.sparseValues + k * a.elemSize);
   }
   return out;
@@ -1556,7 +1634,8 @@ void Loader::checkAttribute(const std::string& name, int index, const std::strin
   };
   if (name == "POSITION") {
     need(a.type == TINYGLTF_TYPE_VEC3, "VEC3");
-    need(ct == kFloat || (q && ct != kUInt), q ? "FLOAT or (quantized) integer VEC3" : "FLOAT VEC3");
+    need(ct == kFloat || (q && ct != kUInt),
+         q ? "FLOAT or (quantized) integer VEC3" : "FLOAT VEC3");
   } else if (name == "NORMAL") {
     need(a.type == TINYGLTF_TYPE_VEC3, "VEC3");
     need(ct == kFloat || (q && a.normalized && (ct == kByte || ct == kShort)),
@@ -1567,8 +1646,7 @@ void Loader::checkAttribute(const std::string& name, int index, const std::strin
          q ? "FLOAT or normalized BYTE/SHORT" : "FLOAT");
   } else if (name.rfind("TEXCOORD_", 0) == 0) {
     need(a.type == TINYGLTF_TYPE_VEC2, "VEC2");
-    need(ct == kFloat || (a.normalized && (ct == kUByte || ct == kUShort)) ||
-             (q && ct != kUInt),
+    need(ct == kFloat || (a.normalized && (ct == kUByte || ct == kUShort)) || (q && ct != kUInt),
          "FLOAT or normalized UNSIGNED_BYTE/UNSIGNED_SHORT");
   } else if (name.rfind("COLOR_", 0) == 0) {
     need(a.type == TINYGLTF_TYPE_VEC3 || a.type == TINYGLTF_TYPE_VEC4, "VEC3 or VEC4");
@@ -1587,7 +1665,8 @@ bool Loader::convertPrimitive(const tinygltf::Primitive& p, const std::string& e
   if (p.indices >= 0) {
     const AccessorInfo& a = accessor(p.indices, el + " indices");
     const std::string ie = el + " indices (accessor " + std::to_string(p.indices) + ")";
-    if (a.type != TINYGLTF_TYPE_SCALAR) fail(ie, std::string("type ") + typeName(a.type) + " is not SCALAR");
+    if (a.type != TINYGLTF_TYPE_SCALAR)
+      fail(ie, std::string("type ") + typeName(a.type) + " is not SCALAR");
     if (a.componentType != kUByte && a.componentType != kUShort && a.componentType != kUInt)
       fail(ie, std::string("componentType ") + componentName(a.componentType) +
                    " is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
@@ -1607,8 +1686,7 @@ bool Loader::convertPrimitive(const tinygltf::Primitive& p, const std::string& e
     return false;
   }
   const size_t vertices = accessor(pos->second, el).count;
-  if (vertices > std::numeric_limits<uint32_t>::max())
-    fail(el, "has more than 2^32-1 vertices");
+  if (vertices > std::numeric_limits<uint32_t>::max()) fail(el, "has more than 2^32-1 vertices");
   for (const auto& [name, index] : p.attributes) {
     if (accessor(index, el).count != vertices)
       fail(el + " " + name, "accessor " + std::to_string(index) + " has " +
@@ -1625,15 +1703,20 @@ bool Loader::convertPrimitive(const tinygltf::Primitive& p, const std::string& e
   for (const glm::vec3& v : out.positions)
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) ++bad;
   if (bad)
-    warn(el, std::to_string(bad) + " POSITION values are NaN or infinite (kept; the triangles using "
-                                   "them should be dropped)");
+    warn(el, std::to_string(bad) +
+                 " POSITION values are NaN or infinite (kept; the triangles using "
+                 "them should be dropped)");
   for (const auto& [name, index] : p.attributes) {
     const std::string ae = el + " " + name;
     if (name == "POSITION") continue;
-    if (name == "NORMAL") out.normals = readVectors<glm::vec3>(index, ae);
-    else if (name == "TANGENT") out.tangents = readVectors<glm::vec4>(index, ae);
-    else if (name == "TEXCOORD_0") out.texcoords[0] = readVectors<glm::vec2>(index, ae);
-    else if (name == "TEXCOORD_1") out.texcoords[1] = readVectors<glm::vec2>(index, ae);
+    if (name == "NORMAL")
+      out.normals = readVectors<glm::vec3>(index, ae);
+    else if (name == "TANGENT")
+      out.tangents = readVectors<glm::vec4>(index, ae);
+    else if (name == "TEXCOORD_0")
+      out.texcoords[0] = readVectors<glm::vec2>(index, ae);
+    else if (name == "TEXCOORD_1")
+      out.texcoords[1] = readVectors<glm::vec2>(index, ae);
     else if (name == "COLOR_0") {
       if (accessor(index, ae).components == 3) {
         const auto rgb = readVectors<glm::vec3>(index, ae);
@@ -1673,8 +1756,10 @@ bool Loader::convertPrimitive(const tinygltf::Primitive& p, const std::string& e
     out.indices.reserve(tris * 3);
     for (size_t i = 0; i < tris; ++i) {
       if (mode == 5) {  // strip: GL order, odd triangles (i+1, i, i+2)
-        if (i % 2 == 0) out.indices.insert(out.indices.end(), {src[i], src[i + 1], src[i + 2]});
-        else out.indices.insert(out.indices.end(), {src[i + 1], src[i], src[i + 2]});
+        if (i % 2 == 0)
+          out.indices.insert(out.indices.end(), {src[i], src[i + 1], src[i + 2]});
+        else
+          out.indices.insert(out.indices.end(), {src[i + 1], src[i], src[i + 2]});
       } else {  // fan: (0, i+1, i+2)
         out.indices.insert(out.indices.end(), {src[0], src[i + 1], src[i + 2]});
       }
@@ -1692,7 +1777,8 @@ void Loader::convertMeshes() {
     if (g.primitives.empty()) fail(idx("mesh", mi), "has no primitives");
     for (size_t pi = 0; pi < g.primitives.size(); ++pi) {
       Primitive prim;
-      if (convertPrimitive(g.primitives[pi], idx("mesh", mi) + " primitive " + std::to_string(pi), prim))
+      if (convertPrimitive(g.primitives[pi], idx("mesh", mi) + " primitive " + std::to_string(pi),
+                           prim))
         mesh.primitives.push_back(std::move(prim));
     }
   }
@@ -1718,8 +1804,10 @@ void Loader::computeTransforms() {
 
 void Loader::buildDraws() {
   std::vector<int> roots;
-  if (m_.defaultScene >= 0) roots = m_.scenes[size_t(m_.defaultScene)].nodes;
-  else if (!m_.scenes.empty()) roots = m_.scenes[0].nodes;
+  if (m_.defaultScene >= 0)
+    roots = m_.scenes[size_t(m_.defaultScene)].nodes;
+  else if (!m_.scenes.empty())
+    roots = m_.scenes[0].nodes;
   else
     for (size_t i = 0; i < out_.nodes.size(); ++i)
       if (parent_[i] < 0) roots.push_back(int(i));
@@ -1757,7 +1845,8 @@ void Loader::buildDraws() {
         }
       }
     }
-    if (node.camera >= 0) out_.cameraInstances.push_back(CameraInstance{n, node.camera, node.world});
+    if (node.camera >= 0)
+      out_.cameraInstances.push_back(CameraInstance{n, node.camera, node.world});
     for (auto c = node.children.rbegin(); c != node.children.rend(); ++c) stack.push_back(*c);
   }
   if (any) {

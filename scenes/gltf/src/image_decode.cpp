@@ -1,6 +1,4 @@
 // Image decoding with OpenImageIO from memory (see tessera/scenes/image_io.h).
-#include "tessera/scenes/image_io.h"
-
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
@@ -9,6 +7,8 @@
 #include <cstring>
 #include <limits>
 #include <new>
+
+#include "tessera/scenes/image_io.h"
 
 namespace tessera::scene {
 
@@ -35,8 +35,8 @@ std::string formatFromHint(const std::string& hint) {
     if (h == mime) return fmt;
   const size_t dot = h.rfind('.');
   const std::string ext = dot == std::string::npos ? h : h.substr(dot + 1);
-  static const char* known[] = {"png", "jpg", "jpeg", "hdr", "rgbe", "exr", "bmp", "gif",
-                                "tif", "tiff", "webp", "tga", "ppm", "pgm", "pnm"};
+  static const char* known[] = {"png", "jpg",  "jpeg", "hdr", "rgbe", "exr", "bmp", "gif",
+                                "tif", "tiff", "webp", "tga", "ppm",  "pgm", "pnm"};
   for (const char* k : known)
     if (ext == k) return ext;
   return "";
@@ -65,9 +65,10 @@ Image decodeImage(const uint8_t* bytes, size_t size, const std::string& formatHi
   std::string fmt = sniffImageFormat(bytes, size);
   if (fmt.empty()) fmt = formatFromHint(formatHint);
   if (fmt.empty())
-    throw ImageDecodeError("unrecognised image format (the data is neither PNG, JPEG, HDR nor "
-                           "EXR, and the MIME type / file name '" +
-                           formatHint + "' names no known format)");
+    throw ImageDecodeError(
+        "unrecognised image format (the data is neither PNG, JPEG, HDR nor "
+        "EXR, and the MIME type / file name '" +
+        formatHint + "' names no known format)");
   if (fmt == "ktx2" || fmt == "dds")
     throw ImageDecodeError("image format " + fmt + " is not supported");
 

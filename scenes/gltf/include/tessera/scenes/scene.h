@@ -18,12 +18,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 namespace tessera::scene {
 
@@ -105,8 +104,8 @@ struct Primitive {
   /// 3 per triangle; for non-indexed primitives 0..n-1; strips and fans converted to lists with
   /// GL's vertex order rules. Every index is < positions.size().
   std::vector<uint32_t> indices;
-  int material = -1;      ///< -1: the glTF default material
-  int originalMode = 4;   ///< glTF mode before conversion (4 list, 5 strip, 6 fan)
+  int material = -1;     ///< -1: the glTF default material
+  int originalMode = 4;  ///< glTF mode before conversion (4 list, 5 strip, 6 fan)
 };
 
 /// Point and line primitives are not kept (a warning says so), so every Primitive is triangles.
