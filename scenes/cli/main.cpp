@@ -15,8 +15,11 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "tessera/raster/target.h"
 #include "tessera/raster/threading.h"
@@ -34,8 +37,11 @@ struct UsageError : std::runtime_error {
 };
 
 const char* kUsage = R"(usage: tessera render SCENE [options]
+       tessera defaults [--out DIR] [--scenes DIR] [--threads N] [--quiet]
 
-SCENE is a .gltf or .glb file.
+SCENE is a .gltf or .glb file, or a scene file (.json) that names a glTF file and any of the
+options below (see docs/scenes.md); options on the command line override the scene file's.
+`defaults` renders every scene file of the built-in default set into DIR (default: out).
 
 options:
   --size WxH            output size (default 1280x720)
@@ -66,6 +72,7 @@ struct Options {
   int repeat = 0;
   bool quiet = false;
   bool scalar = false;
+  std::string env;
 };
 
 std::vector<float> parseFloats(const std::string& flag, const std::string& v, size_t n) {
@@ -94,20 +101,72 @@ int parseInt(const std::string& flag, const std::string& v, int lo, int hi) {
   return int(n);
 }
 
-Options parse(int argc, char** argv) {
-  if (argc < 2) throw UsageError("no command");
-  std::string cmd = argv[1];
-  if (cmd == "-h" || cmd == "--help" || cmd == "help") {
-    std::fputs(kUsage, stdout);
-    std::exit(0);
+/// A scene file's settings as command-line arguments, so that both go through one parser (and
+/// give the same errors). Throws SceneFileError naming the file and the key.
+struct SceneFileError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::vector<std::string> sceneFileArgs(const std::string& path, std::string& gltf) {
+  std::ifstream in(path);
+  if (!in) throw SceneFileError(path + ": cannot open the scene file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw SceneFileError(path + ": not valid JSON (" + e.what() + ")");
   }
-  if (cmd != "render") throw UsageError("unknown command '" + cmd + "'");
+  if (!j.is_object()) throw SceneFileError(path + ": the scene file must be a JSON object");
+  auto str = [&](const char* key) -> std::string {
+    const auto& v = j.at(key);
+    if (v.is_string()) return v.get<std::string>();
+    if (v.is_number()) return v.dump();
+    throw SceneFileError(path + ": \"" + key + "\" must be a string or a number");
+  };
+  std::vector<std::string> args;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& k = it.key();
+    if (k == "gltf") {
+      gltf = (std::filesystem::path(path).parent_path() / str("gltf")).lexically_normal().string();
+    } else if (k == "size" || k == "view" || k == "technique" || k == "convention" ||
+               k == "cull" || k == "exposure" || k == "fov" || k == "near" || k == "far" ||
+               k == "camera" || k == "env") {
+      args.push_back("--" + k);
+      args.push_back(k == "env" ? (std::filesystem::path(path).parent_path() / str("env")).string()
+                                : str(k.c_str()));
+    } else if (k == "look-at") {
+      if (!it->is_array()) throw SceneFileError(path + ": \"look-at\" must be an array of 9 numbers");
+      std::string v;
+      for (const auto& n : *it) v += (v.empty() ? "" : ",") + n.dump();
+      args.push_back("--look-at");
+      args.push_back(v);
+    } else if (k == "linear") {
+      if (!it->is_boolean()) throw SceneFileError(path + ": \"linear\" must be true or false");
+      if (it->get<bool>()) args.push_back("--linear");
+    } else if (k == "params") {
+      if (!it->is_object()) throw SceneFileError(path + ": \"params\" must be an object");
+      for (auto p = it->begin(); p != it->end(); ++p) {
+        args.push_back("--param");
+        args.push_back(p.key() + "=" + (p->is_string() ? p->get<std::string>() : p->dump()));
+      }
+    } else if (k == "output" || k == "description") {
+      // used by `tessera defaults` / documentation only
+    } else {
+      throw SceneFileError(path + ": unknown key \"" + k + "\"");
+    }
+  }
+  if (gltf.empty()) throw SceneFileError(path + ": no \"gltf\" file named");
+  return args;
+}
+
+Options parseOptions(const std::vector<std::string>& args) {
   Options o;
-  for (int i = 2; i < argc; ++i) {
-    std::string a = argv[i];
+  const int argc = int(args.size());
+  for (int i = 0; i < argc; ++i) {
+    std::string a = args[size_t(i)];
     auto value = [&]() -> std::string {
       if (i + 1 >= argc) throw UsageError(a + " needs a value");
-      return argv[++i];
+      return args[size_t(++i)];
     };
     if (a == "--size") {
       std::string v = value();
@@ -184,6 +243,8 @@ Options parse(int argc, char** argv) {
       o.quiet = true;
     } else if (a == "--scalar") {
       o.scalar = true;
+    } else if (a == "--env") {
+      o.env = value();
     } else if (!a.empty() && a[0] == '-') {
       throw UsageError("unknown option '" + a + "'");
     } else if (o.scene.empty()) {
@@ -193,15 +254,37 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.scene.empty()) throw UsageError("no SCENE given");
+  if (!o.env.empty()) throw UsageError("--env: environment maps arrive with the techniques; not supported yet");
   if (o.settings.camera.zNear && o.settings.camera.zFar &&
       !(*o.settings.camera.zNear < *o.settings.camera.zFar))
     throw UsageError("--near must be less than --far");
   if (o.out.empty()) o.out = std::filesystem::path(o.scene).stem().string() + ".png";
+  if (!std::filesystem::path(o.out).parent_path().empty() &&
+      !std::filesystem::is_directory(std::filesystem::path(o.out).parent_path()))
+    throw UsageError("--out: the folder '" + std::filesystem::path(o.out).parent_path().string() +
+                     "' does not exist");
   std::string ext = std::filesystem::path(o.out).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   if (ext != ".png" && ext != ".exr" && ext != ".hdr")
     throw UsageError("--out: unsupported extension '" + ext + "' (use .png, .exr or .hdr)");
   return o;
+}
+
+/// `tessera render` arguments. A scene file (.json) contributes its settings first, so that the
+/// options on the command line override them.
+Options parseRender(const std::vector<std::string>& args) {
+  Options o = parseOptions(args);
+  if (std::filesystem::path(o.scene).extension() != ".json") return o;
+  std::string gltf;
+  std::vector<std::string> all = sceneFileArgs(o.scene, gltf);
+  bool explicitOut = false;
+  for (const std::string& a : args) {
+    explicitOut = explicitOut || a == "-o" || a == "--out";
+    all.push_back(a == o.scene ? gltf : a);
+  }
+  Options r = parseOptions(all);
+  if (!explicitOut) r.out = std::filesystem::path(o.scene).stem().string() + ".png";
+  return r;
 }
 
 /// The image written for the rendered target: float shading becomes sRGB-encoded 8-bit for PNG
@@ -234,7 +317,8 @@ ColorTarget outputImage(const ColorTarget& target, const Options& o) {
   return target;
 }
 
-int run(const Options& o) {
+/// Renders; returns the milliseconds of the (last) frame.
+double run(const Options& o) {
   const bool tty = isatty(2) && !o.quiet;
   if (o.threads) setThreadCount(o.threads);
   if (o.scalar) setSimdEnabled(false);
@@ -261,6 +345,8 @@ int run(const Options& o) {
   }
   if (tty && o.repeat) std::fprintf(stderr, "\n");
 
+  const double lastMs = std::chrono::duration<double, std::milli>(
+                            std::chrono::steady_clock::now() - t1).count() / double(frames);
   writeImage(outputImage(color, o), o.out);
   if (o.repeat) {
     std::vector<double> sorted = times;
@@ -282,6 +368,69 @@ int run(const Options& o) {
         (unsigned long long)stats.helperLanes, (unsigned long long)stats.earlyRejected);
   }
   if (!o.quiet) std::fprintf(stderr, "wrote %s\n", o.out.c_str());
+  return lastMs;
+}
+
+/// The built-in default set: scenes/defaults/*.json next to the sources, or in the installed
+/// share folder.
+std::filesystem::path defaultScenesDir(const char* argv0) {
+  namespace fs = std::filesystem;
+  for (fs::path p : {fs::path(TESSERA_SOURCE_DIR) / "scenes" / "defaults",
+                     fs::path(argv0).parent_path() / ".." / "share" / "tessera" / "defaults"}) {
+    if (fs::is_directory(p)) return p;
+  }
+  throw std::runtime_error("cannot find the default scene set (scenes/defaults)");
+}
+
+int runDefaults(const std::vector<std::string>& args, const char* argv0) {
+  namespace fs = std::filesystem;
+  std::string outDir = "out", scenesDir;
+  std::vector<std::string> passOn;
+  bool quiet = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
+      return args[++i];
+    };
+    if (args[i] == "--out" || args[i] == "-o") {
+      outDir = value();
+    } else if (args[i] == "--scenes") {
+      scenesDir = value();
+    } else if (args[i] == "--threads") {
+      passOn.push_back("--threads");
+      passOn.push_back(value());
+    } else if (args[i] == "--quiet") {
+      quiet = true;
+    } else {
+      throw UsageError("defaults: unknown option '" + args[i] + "'");
+    }
+  }
+  fs::path dir = scenesDir.empty() ? defaultScenesDir(argv0) : fs::path(scenesDir);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw std::runtime_error(dir.string() + ": no scene files (*.json)");
+  fs::create_directories(outDir);
+  std::printf("rendering %zu default scenes from %s into %s\n", files.size(), dir.string().c_str(),
+              fs::absolute(outDir).string().c_str());
+  auto total0 = std::chrono::steady_clock::now();
+  for (const fs::path& f : files) {
+    std::ifstream in(f);
+    nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    std::string name = f.stem().string() + ".png";
+    if (j.is_object() && j.contains("output") && j["output"].is_string()) name = j["output"];
+    std::vector<std::string> a = {f.string(), "-o", (fs::path(outDir) / name).string(), "--quiet"};
+    a.insert(a.end(), passOn.begin(), passOn.end());
+    auto t0 = std::chrono::steady_clock::now();
+    run(parseRender(a));
+    double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("  %-40s %8.0f ms  (%s)\n", name.c_str(), ms, f.filename().string().c_str());
+    std::fflush(stdout);
+  }
+  double all = std::chrono::duration<double>(std::chrono::steady_clock::now() - total0).count();
+  if (!quiet) std::printf("done: %zu images in %s (%.1f s)\n", files.size(),
+                          fs::absolute(outDir).string().c_str(), all);
   return 0;
 }
 
@@ -289,14 +438,29 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
+  std::vector<std::string> args(argv + std::min(argc, 2), argv + argc);
+  std::string cmd = argc >= 2 ? argv[1] : "";
   try {
-    o = parse(argc, argv);
+    if (cmd == "-h" || cmd == "--help" || cmd == "help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (cmd == "defaults") return runDefaults(args, argv[0]);
+    if (cmd != "render") throw UsageError(cmd.empty() ? "no command" : "unknown command '" + cmd + "'");
+    o = parseRender(args);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "tessera: %s\n\n%s", e.what(), kUsage);
     return 2;
+  } catch (const SceneFileError& e) {
+    std::fprintf(stderr, "tessera: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tessera: %s\n", e.what());
+    return 1;
   }
   try {
-    return run(o);
+    run(o);
+    return 0;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "tessera: %s\n", e.what());
     return 2;

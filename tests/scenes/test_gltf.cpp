@@ -199,7 +199,7 @@ void expectVec(const glm::vec3& a, const glm::vec3& b, float eps = 1e-5f) {
 // ------------------------------------------------------------------------------------------
 // Real models
 
-TEST(GltfModels, BoxTextured) {
+TEST(gltfModels, BoxTextured) {
   const Scene s = loadGltf(kModels + "/BoxTextured/BoxTextured.gltf");
   ASSERT_EQ(s.meshes.size(), 1u);
   ASSERT_EQ(s.meshes[0].primitives.size(), 1u);
@@ -275,7 +275,7 @@ TEST(GltfModels, BoxTextured) {
   EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
 }
 
-TEST(GltfModels, FlightHelmet) {
+TEST(gltfModels, FlightHelmet) {
   const std::string path = kModels + "/FlightHelmet/FlightHelmet.gltf";
   const Scene s = loadGltf(path);
   const json j = readJson(path);
@@ -342,7 +342,7 @@ TEST(GltfModels, FlightHelmet) {
   expectVec(s.boundsMax, hi, 1e-6f);
 }
 
-TEST(GltfModels, NormalTangentMirrorTest) {
+TEST(gltfModels, NormalTangentMirrorTest) {
   const Scene s = loadGltf(kModels + "/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
   ASSERT_EQ(s.meshes.size(), 1u);
   const Primitive& p = s.meshes[0].primitives[0];
@@ -383,7 +383,7 @@ TEST(GltfModels, NormalTangentMirrorTest) {
   expectVec(s.boundsMax, {1.4138822555541992f, 1.0467524528503418f, 0.08050008118152618f});
 }
 
-TEST(GltfModels, NormalTangentTest) {
+TEST(gltfModels, NormalTangentTest) {
   const Scene s = loadGltf(kModels + "/NormalTangentTest/NormalTangentTest.glb");
   const Primitive& p = s.meshes[0].primitives[0];
   EXPECT_EQ(p.positions.size(), 3983u);
@@ -398,7 +398,7 @@ TEST(GltfModels, NormalTangentTest) {
   for (const Image& img : s.images) EXPECT_EQ(img.width, 2048);
 }
 
-TEST(GltfModels, TextureSamplerAll14) {
+TEST(gltfModels, TextureSamplerAll14) {
   // From each Texture_Sampler_NN.gltf's "samplers" (and README.md's table).
   struct Expect {
     int mag, min, s, t;
@@ -433,7 +433,7 @@ TEST(GltfModels, TextureSamplerAll14) {
   }
 }
 
-TEST(GltfModels, DuckFromShared) {
+TEST(gltfModels, DuckFromShared) {
   const std::string path = kShared + "/Duck/Duck.gltf";
   if (!fs::exists(path))
     GTEST_SKIP() << "SKIPPED: " << path
@@ -464,7 +464,7 @@ TEST(GltfModels, DuckFromShared) {
   EXPECT_EQ(s.images[0].channels, 3);
 }
 
-TEST(GltfModels, DamagedHelmetFromShared) {
+TEST(gltfModels, DamagedHelmetFromShared) {
   const std::string path = kShared + "/DamagedHelmet/DamagedHelmet.glb";
   if (!fs::exists(path))
     GTEST_SKIP() << "SKIPPED: " << path
@@ -610,7 +610,7 @@ std::string handmadeJson() {
   return s;
 }
 
-TEST(GltfHandmade, Everything) {
+TEST(gltfHandmade, Everything) {
   TempDir dir;
   const std::string path = dir.write("handmade.gltf", handmadeJson());
   const Scene s = loadGltf(path);
@@ -763,7 +763,7 @@ TEST(GltfHandmade, Everything) {
   EXPECT_EQ(img.uri.rfind("data:image/png;base64,", 0), 0u);
 }
 
-TEST(GltfHandmade, DefaultSceneRules) {
+TEST(gltfHandmade, DefaultSceneRules) {
   TempDir dir;
   json j = json::parse(handmadeJson());
   j["scene"] = 1;  // node 4 only
@@ -780,7 +780,7 @@ TEST(GltfHandmade, DefaultSceneRules) {
   EXPECT_EQ(s.draws[4].node, 4);
 }
 
-TEST(GltfHandmade, ImagePrecisionAndFiles) {
+TEST(gltfHandmade, ImagePrecisionAndFiles) {
   TempDir dir;
   // Radiance HDR, 2x1, flat (width < 8: no RLE): RGBE (128,64,32,129) and (128,128,128,128).
   std::string hdr = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 2\n";
@@ -818,7 +818,7 @@ TEST(GltfHandmade, ImagePrecisionAndFiles) {
   EXPECT_EQ(s.images[2].uri, "sub%20dir/rgba.png");
 }
 
-TEST(GltfHandmade, MaxImagePixels) {
+TEST(gltfHandmade, MaxImagePixels) {
   LoadOptions opt;
   opt.maxImagePixels = 200 * 200;
   const std::string msg = loadError(kModels + "/BoxTextured/BoxTextured.gltf", opt);
@@ -852,7 +852,7 @@ json triangle(const std::vector<float>& pos = {0, 0, 0, 1, 0, 0, 0, 1, 0},
   return j;
 }
 
-struct Hostile : ::testing::Test {
+struct gltfHostile : ::testing::Test {
   TempDir dir;
   /// Writes `j` as `name` and returns the loader's error message.
   std::string errorOf(const std::string& name, const json& j) {
@@ -860,13 +860,87 @@ struct Hostile : ::testing::Test {
   }
 };
 
-TEST_F(Hostile, ValidBaseLoads) {
+TEST_F(gltfHostile, ValidBaseLoads) {
   const Scene s = loadGltf(dir.write("ok.gltf", triangle().dump()));
   EXPECT_EQ(s.draws.size(), 1u);
   EXPECT_TRUE(s.warnings.empty());
 }
 
-TEST_F(Hostile, TruncatedGlb) {
+/// A GLB of `j` (buffer 0 without uri) and `bin`, the JSON chunk padded with `pad`.
+/// `padded` receives the number of padding bytes; `setBuffers` false keeps j's "buffers".
+std::vector<uint8_t> makeGlb(json j, std::vector<uint8_t> bin, char pad, size_t* padded = nullptr,
+                             bool setBuffers = true) {
+  if (setBuffers) j["buffers"] = json::array({json{{"byteLength", (bin.size() + 3) / 4 * 4}}});
+  std::string text = j.dump();
+  if (padded) *padded = (4 - text.size() % 4) % 4;
+  while (text.size() % 4) text += pad;
+  while (bin.size() % 4) bin.push_back(0);
+  Bin out;
+  out.u32(0x46546C67);
+  out.u32(2);
+  out.u32(uint32_t(12 + 8 + text.size() + 8 + bin.size()));
+  out.u32(uint32_t(text.size()));
+  out.u32(0x4E4F534A);
+  out.b.insert(out.b.end(), text.begin(), text.end());
+  out.u32(uint32_t(bin.size()));
+  out.u32(0x004E4942);
+  out.b.insert(out.b.end(), bin.begin(), bin.end());
+  return out.b;
+}
+
+TEST_F(gltfHostile, GlbBuiltHere) {
+  Bin b;
+  for (float f : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) b.f32(f);
+  for (uint16_t i : {0, 1, 2}) b.u16(i);
+  json j = triangle();
+  j["nodes"][0]["translation"] = {0, 0, 7};
+  Scene s = loadGltf(dir.write("built.glb", makeGlb(j, b.b, ' ')));
+  ASSERT_EQ(s.draws.size(), 1u);
+  expectVec(s.boundsMax, {1, 1, 7});
+  EXPECT_TRUE(s.warnings.empty());
+  // NUL padding of the JSON chunk (a known exporter bug) is tolerated with a warning.
+  size_t nulTests = 0;
+  for (int extra = 0; extra < 4; ++extra) {
+    j["asset"]["generator"] = std::string(size_t(extra) + 1, 'x');
+    size_t padded = 0;
+    s = loadGltf(dir.write("nul.glb", makeGlb(j, b.b, '\0', &padded)));
+    EXPECT_EQ(s.draws.size(), 1u);
+    EXPECT_EQ(hasWarning(s, "NUL"), padded > 0) << extra;
+    nulTests += padded > 0;
+  }
+  EXPECT_EQ(nulTests, 3u);
+  // Only buffer 0 may use the BIN chunk.
+  json two = j;
+  two["buffers"] = json::array({json{{"byteLength", 44}}, json{{"byteLength", 4}}});
+  EXPECT_CONTAINS(loadError(dir.write("twobuf.glb", makeGlb(two, b.b, ' ', nullptr, false))),
+                  "twobuf.glb: buffer 1: has no uri (only buffer 0 may use the GLB's BIN chunk)");
+  two["buffers"] = json::array({json{{"byteLength", 48}}});
+  EXPECT_CONTAINS(loadError(dir.write("binshort.glb", makeGlb(two, b.b, ' ', nullptr, false))),
+                  "buffer 0: byteLength 48 is larger than the GLB's BIN chunk (44 bytes)");
+}
+
+TEST_F(gltfHostile, InstancingDoesNotHangBounds) {
+  // 1000 nodes instancing one 69999-vertex primitive (zeros, no bufferView): 7e7 vertex
+  // transforms for exact bounds, so the loader transforms the primitive's box instead.
+  json j = triangle();
+  j["accessors"][0] = json::parse(R"({"componentType": 5126, "count": 69999, "type": "VEC3"})");
+  j["meshes"][0]["primitives"][0].erase("indices");
+  j["nodes"] = json::array();
+  j["scenes"][0]["nodes"] = json::array();
+  for (int i = 0; i < 1000; ++i) {
+    j["nodes"].push_back(json{{"mesh", 0}, {"translation", {i, 0, 0}}});
+    j["scenes"][0]["nodes"].push_back(i);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scene s = loadGltf(dir.write("instances.gltf", j.dump()));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_EQ(s.draws.size(), 1000u);
+  EXPECT_TRUE(hasWarning(s, "conservative"));
+  expectVec(s.boundsMin, {0, 0, 0});
+  expectVec(s.boundsMax, {999, 0, 0});
+}
+
+TEST_F(gltfHostile, TruncatedGlb) {
   std::vector<uint8_t> glb =
       readFile(kModels + "/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
   ASSERT_GT(glb.size(), 100000u);
@@ -878,7 +952,7 @@ TEST_F(Hostile, TruncatedGlb) {
   }
 }
 
-TEST_F(Hostile, GlbBinChunkLengthOverstated) {
+TEST_F(gltfHostile, GlbBinChunkLengthOverstated) {
   // tinygltf 2.7 checks the BIN chunk against the file size without its 8-byte header: this
   // chunk would read 8 bytes past the file if the loader did not check it first.
   std::vector<uint8_t> glb =
@@ -895,7 +969,7 @@ TEST_F(Hostile, GlbBinChunkLengthOverstated) {
   EXPECT_CONTAINS(msg, "GLB BIN chunk");
 }
 
-TEST_F(Hostile, GlbBadVersionAndMagic) {
+TEST_F(gltfHostile, GlbBadVersionAndMagic) {
   std::vector<uint8_t> glb =
       readFile(kModels + "/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
   glb[4] = 1;
@@ -904,7 +978,7 @@ TEST_F(Hostile, GlbBadVersionAndMagic) {
   EXPECT_CONTAINS(loadError(dir.write("magic.glb", glb)), "magic");
 }
 
-TEST_F(Hostile, CorruptJson) {
+TEST_F(gltfHostile, CorruptJson) {
   std::string msg = loadError(
       dir.write("corrupt.gltf", std::string(R"({"asset": {"version": "2.0"}, "nodes": [)")));
   EXPECT_CONTAINS(msg, "corrupt.gltf");
@@ -917,7 +991,7 @@ TEST_F(Hostile, CorruptJson) {
                   "1.0");
 }
 
-TEST_F(Hostile, DeepNesting) {
+TEST_F(gltfHostile, DeepNesting) {
   json j = triangle();
   std::string text = j.dump();
   text.pop_back();
@@ -927,7 +1001,7 @@ TEST_F(Hostile, DeepNesting) {
   EXPECT_CONTAINS(msg, "nesting");
 }
 
-TEST_F(Hostile, WrongTypes) {
+TEST_F(gltfHostile, WrongTypes) {
   json j = triangle();
   j["accessors"][0]["count"] = -3;
   EXPECT_CONTAINS(errorOf("negcount.gltf", j), "accessor 0");
@@ -945,7 +1019,7 @@ TEST_F(Hostile, WrongTypes) {
   EXPECT_CONTAINS(errorOf("floatindex.gltf", j), "mesh 0 primitive 0 attributes");
 }
 
-TEST_F(Hostile, AccessorPastBufferView) {
+TEST_F(gltfHostile, AccessorPastBufferView) {
   json j = triangle();
   j["accessors"][0]["count"] = 5000;
   const std::string msg = errorOf("scene.gltf", j);
@@ -958,7 +1032,7 @@ TEST_F(Hostile, AccessorPastBufferView) {
   EXPECT_CONTAINS(errorOf("stride.gltf", j), "byteStride 8 is smaller");
 }
 
-TEST_F(Hostile, BufferViewPastBuffer) {
+TEST_F(gltfHostile, BufferViewPastBuffer) {
   json j = triangle();
   j["bufferViews"][1]["byteLength"] = 100;
   const std::string msg = errorOf("view.gltf", j);
@@ -969,14 +1043,14 @@ TEST_F(Hostile, BufferViewPastBuffer) {
   EXPECT_CONTAINS(errorOf("viewbuf.gltf", j), "bufferView 1: buffer 3 does not exist");
 }
 
-TEST_F(Hostile, IndexPastVertexCount) {
+TEST_F(gltfHostile, IndexPastVertexCount) {
   const std::string msg = errorOf("index.gltf", triangle({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 7}));
   EXPECT_CONTAINS(msg, "index.gltf: mesh 0 primitive 0 indices");
   EXPECT_CONTAINS(msg, "index 7");
   EXPECT_CONTAINS(msg, "vertex count 3");
 }
 
-TEST_F(Hostile, NodeCycleAndTwoParents) {
+TEST_F(gltfHostile, NodeCycleAndTwoParents) {
   json j = triangle();
   j["nodes"] = json::parse(R"([{"mesh": 0}, {"children": [2]}, {"children": [1]}])");
   std::string msg = errorOf("cycle.gltf", j);
@@ -992,7 +1066,7 @@ TEST_F(Hostile, NodeCycleAndTwoParents) {
   EXPECT_CONTAINS(errorOf("notroot.gltf", j), "scene 0: node 1 is not a root node");
 }
 
-TEST_F(Hostile, IndicesOutOfRange) {
+TEST_F(gltfHostile, IndicesOutOfRange) {
   json j = triangle();
   j["nodes"][0]["mesh"] = 5;
   EXPECT_CONTAINS(errorOf("mesh.gltf", j), "node 0: mesh 5 does not exist");
@@ -1037,7 +1111,7 @@ TEST_F(Hostile, IndicesOutOfRange) {
   EXPECT_CONTAINS(errorOf("samplerenum.gltf", j), "sampler 0: magFilter 9987");
 }
 
-TEST_F(Hostile, IllegalComponentTypes) {
+TEST_F(gltfHostile, IllegalComponentTypes) {
   json j = triangle();
   j["accessors"][0]["componentType"] = 5123;  // POSITION as UNSIGNED_SHORT without quantization
   std::string msg = errorOf("postype.gltf", j);
@@ -1066,7 +1140,7 @@ TEST_F(Hostile, IllegalComponentTypes) {
   EXPECT_CONTAINS(errorOf("count.gltf", j), "has 2 elements but POSITION has 3");
 }
 
-TEST_F(Hostile, SparseOutOfRange) {
+TEST_F(gltfHostile, SparseOutOfRange) {
   json j = triangle();
   // Sparse indices into the index buffer view (u16 values 0, 1, 2): count 3 of a 3-vertex accessor.
   j["accessors"][0]["sparse"] = json::parse(
@@ -1088,7 +1162,7 @@ TEST_F(Hostile, SparseOutOfRange) {
   EXPECT_CONTAINS(errorOf("sparsetype.gltf", j), "accessor 0 sparse: indices componentType 5126");
 }
 
-TEST_F(Hostile, MissingExternalBin) {
+TEST_F(gltfHostile, MissingExternalBin) {
   json j = triangle();
   j["buffers"][0]["uri"] = "missing.bin";
   const std::string msg = errorOf("extbin.gltf", j);
@@ -1118,7 +1192,7 @@ TEST_F(Hostile, MissingExternalBin) {
   EXPECT_EQ(loadGltf(dir.write("long.gltf", j.dump())).draws.size(), 1u);
 }
 
-TEST_F(Hostile, DataUriBuffers) {
+TEST_F(gltfHostile, DataUriBuffers) {
   json j = triangle();
   j["buffers"][0]["byteLength"] = 48;
   EXPECT_CONTAINS(errorOf("datalen.gltf", j),
@@ -1133,7 +1207,7 @@ TEST_F(Hostile, DataUriBuffers) {
   EXPECT_CONTAINS(errorOf("nouri.gltf", j), "buffer 0: has no uri");
 }
 
-TEST_F(Hostile, MissingImageFile) {
+TEST_F(gltfHostile, MissingImageFile) {
   json j = triangle();
   j["images"] = json::parse(R"([{"uri": "nothere.png"}])");
   const std::string msg = errorOf("noimage.gltf", j);
@@ -1182,7 +1256,7 @@ std::vector<uint8_t> pngHeaderOnly(uint32_t w, uint32_t h) {
   return png;
 }
 
-TEST_F(Hostile, HugeImageHeaderFailsFast) {
+TEST_F(gltfHostile, HugeImageHeaderFailsFast) {
   json j = triangle();
   dir.write("huge.png", pngHeaderOnly(100000, 100000));
   dir.write("huge.hdr", std::string("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n") +
@@ -1200,7 +1274,7 @@ TEST_F(Hostile, HugeImageHeaderFailsFast) {
   EXPECT_CONTAINS(errorOf("hugedata.gltf", j), "100000x100000");
 }
 
-TEST_F(Hostile, UnsupportedRequiredExtension) {
+TEST_F(gltfHostile, UnsupportedRequiredExtension) {
   json j = triangle();
   j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
   j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
@@ -1213,7 +1287,7 @@ TEST_F(Hostile, UnsupportedRequiredExtension) {
   EXPECT_TRUE(hasWarning(s, "KHR_draco_mesh_compression"));
 }
 
-TEST_F(Hostile, NanPositionLoadsWithWarning) {
+TEST_F(gltfHostile, NanPositionLoadsWithWarning) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   const Scene s = loadGltf(dir.write("nan.gltf", triangle({0, 0, 0, nan, 0, 0, 0, inf, 2}).dump()));
@@ -1224,7 +1298,7 @@ TEST_F(Hostile, NanPositionLoadsWithWarning) {
   expectVec(s.boundsMax, glm::vec3(0));
 }
 
-TEST_F(Hostile, HugeCountWithoutBufferViewDoesNotAllocate) {
+TEST_F(gltfHostile, HugeCountWithoutBufferViewDoesNotAllocate) {
   json j = triangle();
   // 50 million zero normals (600 MB) from a few bytes of JSON: over the decode budget.
   j["accessors"].push_back(
@@ -1238,7 +1312,7 @@ TEST_F(Hostile, HugeCountWithoutBufferViewDoesNotAllocate) {
   EXPECT_CONTAINS(errorOf("absurd.gltf", j), "accessor 2: count");
 }
 
-TEST_F(Hostile, BadCamerasAndMaterials) {
+TEST_F(gltfHostile, BadCamerasAndMaterials) {
   json j = triangle();
   j["cameras"] =
       json::parse(R"([{"type": "perspective", "perspective": {"yfov": 0, "znear": 0.1}}])");
@@ -1258,7 +1332,7 @@ TEST_F(Hostile, BadCamerasAndMaterials) {
   EXPECT_CONTAINS(errorOf("quat.gltf", j), "node 0: rotation is not a unit quaternion");
 }
 
-TEST(ImageIo, Sniff) {
+TEST(gltfImageIo, Sniff) {
   const std::vector<uint8_t> png = unbase64(kRgbaPngBase64);
   EXPECT_EQ(sniffImageFormat(png.data(), png.size()), "png");
   const uint8_t jpg[] = {0xFF, 0xD8, 0xFF, 0xE0};
@@ -1269,7 +1343,7 @@ TEST(ImageIo, Sniff) {
   EXPECT_THROW(decodeImage(junk, 8, "", 100), ImageDecodeError);
 }
 
-TEST(LoadErrorType, FieldsAndMessage) {
+TEST(gltfLoadError, FieldsAndMessage) {
   const LoadError e("a/b.gltf", "node 4", "node hierarchy has a cycle");
   EXPECT_STREQ(e.what(), "a/b.gltf: node 4: node hierarchy has a cycle");
   EXPECT_EQ(e.file(), "a/b.gltf");

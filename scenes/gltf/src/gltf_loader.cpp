@@ -492,6 +492,12 @@ void Loader::checkGlb() {
     fail("GLB JSON chunk",
          "length " + std::to_string(jsonLen) + " runs past the end of the file (truncated?)");
   if (jsonLen % 4 != 0) warn("GLB JSON chunk", "length is not a multiple of 4");
+  // Some exporters pad the JSON chunk with NULs instead of spaces; JSON parsers (ours and
+  // tinygltf's) reject those, so they become spaces.
+  size_t nuls = 0;
+  for (size_t i = 20 + size_t(jsonLen); i > 20 && bytes_[i - 1] == 0; --i, ++nuls)
+    bytes_[i - 1] = ' ';
+  if (nuls) warn("GLB JSON chunk", "padded with NUL bytes instead of spaces");
   jsonOff_ = 20;
   jsonLen_ = size_t(jsonLen);
   glbLength_ = size_t(length);
@@ -1811,10 +1817,6 @@ void Loader::buildDraws() {
   else
     for (size_t i = 0; i < out_.nodes.size(); ++i)
       if (parent_[i] < 0) roots.push_back(int(i));
-  // Which vertices the indices use, per (mesh, primitive), for the bounds.
-  std::map<std::pair<int, int>, std::vector<uint8_t>> used;
-  bool any = false;
-  glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
   std::vector<int> stack(roots.rbegin(), roots.rend());
   while (!stack.empty()) {
     const int n = stack.back();
@@ -1822,32 +1824,72 @@ void Loader::buildDraws() {
     const Node& node = out_.nodes[size_t(n)];
     if (node.mesh >= 0) {
       const Mesh& mesh = out_.meshes[size_t(node.mesh)];
+      const bool mirrored = glm::determinant(glm::mat3(node.world)) < 0.0f;
       for (size_t p = 0; p < mesh.primitives.size(); ++p) {
         charge(sizeof(DrawItem), idx("node", size_t(n)));
-        const bool mirrored = glm::determinant(glm::mat3(node.world)) < 0.0f;
         out_.draws.push_back(DrawItem{n, node.mesh, int(p), node.world, mirrored});
-        const Primitive& prim = mesh.primitives[p];
-        auto [it, fresh] = used.try_emplace({node.mesh, int(p)});
-        if (fresh) {
-          charge(prim.positions.size(), idx("node", size_t(n)));
-          it->second.assign(prim.positions.size(), 0);
-          for (uint32_t i : prim.indices) it->second[i] = 1;
-        }
-        for (size_t v = 0; v < prim.positions.size(); ++v) {
-          if (!it->second[v]) continue;
-          const glm::vec3& q = prim.positions[v];
-          if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) continue;
-          const glm::vec4 w = node.world * glm::vec4(q, 1.0f);
-          if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z)) continue;
-          lo = glm::min(lo, glm::vec3(w));
-          hi = glm::max(hi, glm::vec3(w));
-          any = true;
-        }
       }
     }
     if (node.camera >= 0)
       out_.cameraInstances.push_back(CameraInstance{n, node.camera, node.world});
     for (auto c = node.children.rbegin(); c != node.children.rend(); ++c) stack.push_back(*c);
+  }
+
+  // Bounds: the finite vertices the indices use, per (mesh, primitive), transformed per draw.
+  // Instancing can multiply that work without bound (many nodes x one big mesh), so beyond
+  // kExactBoundsWork vertex transforms the primitives' local boxes are transformed instead.
+  constexpr uint64_t kExactBoundsWork = uint64_t(1) << 26;
+  struct Used {
+    std::vector<uint32_t> vertices;
+    glm::vec3 lo{std::numeric_limits<float>::infinity()},
+        hi{-std::numeric_limits<float>::infinity()};
+  };
+  std::map<std::pair<int, int>, Used> used;
+  uint64_t work = 0;
+  for (const DrawItem& d : out_.draws) {
+    auto [it, fresh] = used.try_emplace({d.mesh, d.primitive});
+    if (fresh) {
+      const Primitive& prim = out_.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
+      const std::string el =
+          idx("mesh", size_t(d.mesh)) + " primitive " + std::to_string(d.primitive);
+      charge(prim.positions.size(), el);
+      std::vector<uint8_t> mask(prim.positions.size(), 0);
+      for (uint32_t i : prim.indices) mask[i] = 1;
+      for (size_t v = 0; v < mask.size(); ++v) {
+        const glm::vec3& q = prim.positions[v];
+        if (!mask[v] || !std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) continue;
+        charge(4, el);
+        it->second.vertices.push_back(uint32_t(v));
+        it->second.lo = glm::min(it->second.lo, q);
+        it->second.hi = glm::max(it->second.hi, q);
+      }
+    }
+    work += it->second.vertices.size();
+  }
+  const bool exact = work <= kExactBoundsWork;
+  if (!exact)
+    warn("", "bounds are the transformed boxes of the primitives (conservative): the scene draws " +
+                 std::to_string(work) + " vertices");
+  bool any = false;
+  glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+  auto add = [&](const glm::mat4& world, const glm::vec3& q) {
+    const glm::vec4 w = world * glm::vec4(q, 1.0f);
+    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z)) return;
+    lo = glm::min(lo, glm::vec3(w));
+    hi = glm::max(hi, glm::vec3(w));
+    any = true;
+  };
+  for (const DrawItem& d : out_.draws) {
+    const Used& u = used.at({d.mesh, d.primitive});
+    if (u.vertices.empty()) continue;
+    if (exact) {
+      const Primitive& prim = out_.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
+      for (uint32_t v : u.vertices) add(d.world, prim.positions[v]);
+    } else {
+      for (int c = 0; c < 8; ++c)
+        add(d.world,
+            glm::vec3(c & 1 ? u.hi.x : u.lo.x, c & 2 ? u.hi.y : u.lo.y, c & 4 ? u.hi.z : u.lo.z));
+    }
   }
   if (any) {
     out_.boundsMin = lo;

@@ -1,0 +1,10 @@
+# Installs tessera into a scratch prefix and builds a tiny consumer against it with
+# find_package(tessera), then runs it: proves the installed package is usable.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
