@@ -53,6 +53,7 @@ add_subdirectory(techniques)
 if(TESSERA_SCENES)
   add_subdirectory(scenes)
 endif()
+add_subdirectory(docs)
 
 # The umbrella target users link: tessera::tessera.
 add_library(tessera INTERFACE)
