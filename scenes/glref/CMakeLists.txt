@@ -29,3 +29,11 @@ target_link_libraries(tessera_glref PUBLIC ${_tessera_egl} tessera_flags)
 set_target_properties(tessera_glref PROPERTIES EXPORT_NAME glref OUTPUT_NAME tessera_glref)
 install(TARGETS tessera_glref EXPORT tesseraTargets)
 install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The same glTF scenes and debug views drawn with GLSL on the reference (for comparisons and the
+# benchmarks against llvmpipe).
+add_library(tessera_glscene STATIC src/scene_gl.cpp)
+add_library(tessera::glscene ALIAS tessera_glscene)
+target_link_libraries(tessera_glscene PUBLIC tessera_glref tessera_render tessera_flags)
+set_target_properties(tessera_glscene PROPERTIES EXPORT_NAME glscene OUTPUT_NAME tessera_glscene)
+install(TARGETS tessera_glscene EXPORT tesseraTargets)

@@ -24,6 +24,12 @@
 #include "tessera/scenes/image_io.h"
 #include "tessera/scenes/scene.h"
 
+// LeakSanitizer (the CI's ASan build runs with detect_leaks=1): OpenImageIO 2.4's PNG reader leaks
+// one std::string (~31 bytes) each time libpng longjmps out of a corrupt PNG, and the hostile-image
+// tests feed it such PNGs. Reproduced without tessera (ImageInput::open of a truncated PNG). This
+// hook is what LSan reads at start-up; without a sanitizer it is never called.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOpenImageIO.so\n"; }
+
 using namespace tessera::scene;
 using json = nlohmann::json;
 namespace fs = std::filesystem;

@@ -3,13 +3,15 @@
 // crosses, and SIMD against scalar lanes.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageoutput.h>
+#include <OpenImageIO/imageio.h>
 
 #include <bit>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <random>
+
+#include <unistd.h>
 
 #include "tessera/shading/color.h"
 #include "tessera/shading/texture_cube.h"
@@ -113,7 +115,9 @@ TEST(Cube, TiesFollowTheSpecRule) {
   for (const Case& c : cases) {
     SCOPED_TRACE(testing::Message() << c.d.x << "," << c.d.y << "," << c.d.z);
     EXPECT_EQ(cubeFaceCoords(c.d).face, c.face);
-    if (c.d != glm::vec3(0.0f)) EXPECT_EQ(int(lookupLod(t, nearestSampler(), c.d).z), c.face);
+    if (c.d != glm::vec3(0.0f)) {
+      EXPECT_EQ(int(lookupLod(t, nearestSampler(), c.d).z), c.face);
+    }
   }
 }
 

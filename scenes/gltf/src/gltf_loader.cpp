@@ -577,6 +577,7 @@ void Loader::checkExtensions() {
     const std::string name = e.get<std::string>();
     if (!kSupportedExtensions.count(name))
       fail("extensionsRequired", "unsupported required extension '" + name + "'");
+    if (name == "KHR_mesh_quantization") quantization_ = true;
   }
   for (const json& e : arrayMember(j_, "extensionsUsed", "extensionsUsed")) {
     const std::string name = e.get<std::string>();

@@ -90,12 +90,8 @@ glm::vec4 overdrawColor(float count) {
   return ramp[i];
 }
 
-namespace {
-
-// --- Shaders ---------------------------------------------------------------------------------------
-
 /// KHR_texture_transform as a 3x3 matrix on (u, v, 1): T * R * S.
-glm::mat3 uvMatrix(const TextureRef& t) {
+glm::mat3 textureTransformMatrix(const TextureRef& t) {
   if (!t.transform) return glm::mat3(1.0f);
   const TextureTransform& x = *t.transform;
   const float c = float(exact::cos(double(x.rotation))), s = float(exact::sin(double(x.rotation)));
@@ -108,10 +104,14 @@ glm::mat3 uvMatrix(const TextureRef& t) {
   return T * R * S;
 }
 
-int uvSet(const TextureRef& t) {
+int textureCoordSet(const TextureRef& t) {
   int set = t.transform && t.transform->texCoord >= 0 ? t.transform->texCoord : t.texCoord;
   return set == 1 ? 1 : 0;
 }
+
+namespace {
+
+// --- Shaders ---------------------------------------------------------------------------------------
 
 struct DrawData {
   const Primitive* prim;
@@ -351,13 +351,13 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     d.baseFactor = mat->baseColorFactor;
     d.base = m.texture(mat->baseColorTexture, true);
     d.baseSampler = toSampler(mat->baseColorTexture.sampler);
-    d.baseUv = uvMatrix(mat->baseColorTexture);
-    d.baseSet = uvSet(mat->baseColorTexture);
+    d.baseUv = textureTransformMatrix(mat->baseColorTexture);
+    d.baseSet = textureCoordSet(mat->baseColorTexture);
     d.emissiveFactor = mat->emissiveFactor * mat->emissiveStrength;
     d.emissive = m.texture(mat->emissiveTexture, true);
     d.emissiveSampler = toSampler(mat->emissiveTexture.sampler);
-    d.emissiveUv = uvMatrix(mat->emissiveTexture);
-    d.emissiveSet = uvSet(mat->emissiveTexture);
+    d.emissiveUv = textureTransformMatrix(mat->emissiveTexture);
+    d.emissiveSet = textureCoordSet(mat->emissiveTexture);
     m.draws.push_back(d);
 
     PipelineState st;

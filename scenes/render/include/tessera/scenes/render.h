@@ -54,6 +54,11 @@ tessera::Sampler toSampler(const scene::Sampler& s);
 /// (and alpha); `srgb` decodes 8-bit colour data as sRGB.
 Texture2D toTexture(const Image& image, bool srgb);
 
+/// KHR_texture_transform of a texture reference as a matrix on (u, v, 1) (identity without one).
+glm::mat3 textureTransformMatrix(const TextureRef& t);
+/// The TEXCOORD set a texture reference reads (0 or 1; the transform's texCoord wins).
+int textureCoordSet(const TextureRef& t);
+
 /// The colour ramp of the overdraw view: 0 black, 1 blue, 2 cyan, 3 green, 4 yellow, 5 orange,
 /// 6 red, 7 magenta, 8 or more white.
 glm::vec4 overdrawColor(float count);

@@ -1,0 +1,34 @@
+// A glTF scene drawn with GLSL on the reference OpenGL (Mesa llvmpipe): the counterpart of
+// tessera::scene::SceneRenderer for the views that have an exact GL equivalent.
+//
+// Textures are uploaded level by level from tessera's own mip chains (Texture2D), so both
+// renderers sample the same texels; matrices come from the same ResolvedCamera in the GL
+// convention. Read-backs are top row first, like tessera's targets.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "tessera/glref/glref.h"
+#include "tessera/scenes/render.h"
+
+namespace tessera::glref {
+
+class SceneGL {
+ public:
+  /// Supported views: basecolor, uv, primitive, depth. `settings.convention` is ignored (always GL);
+  /// the camera is resolved as tessera resolves it. Throws std::invalid_argument for other views.
+  SceneGL(Context& gl, const scene::Scene& scene, const scene::RenderSettings& settings);
+  ~SceneGL();
+  /// Clears and draws the whole scene (no read-back, no glFinish).
+  void render();
+  /// The frame's colour, RGBA8 (basecolor: sRGB-encoded unless settings.linear), top row first.
+  std::vector<uint8_t> read();
+  uint64_t triangleCount() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tessera::glref
