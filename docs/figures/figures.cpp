@@ -92,6 +92,7 @@ enum Cell : uint8_t { kOutside = 0, kCovered = 1, kHelper = 2 };
 struct RecordFS {
   std::vector<uint8_t>* cells;
   int w;
+  static constexpr bool sideEffects = true;  // it records every invocation
   template <class T>
   void operator()(const Color<T>&, Fragment<T>& f) const {
     for (int lane = 0; lane < 4; ++lane) {

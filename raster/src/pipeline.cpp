@@ -64,6 +64,7 @@ DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride) 
     tv.depth = fb.depth->data();
     tv.depthPitch = size_t(fb.depth->width());
   }
+  tv.width = w;
   tv.height = h;
   tv.flipY = st.convention == Convention::gl;
 

@@ -141,3 +141,36 @@ TEST(Trace, TracedRenderWritesTheSameBytesAndRecordsEveryFragment) {
     }
   }
 }
+
+namespace {
+// The same shading, declared impure: the pipeline then shades every fragment that passes the
+// depth test in submission order, without removing hidden surfaces first.
+struct ImmediateColorFS : ColorFS {
+  static constexpr bool sideEffects = true;
+};
+}  // namespace
+
+TEST(HiddenSurfaceRemoval, SameBytesAsShadingEveryFragmentInOrder) {
+  std::vector<TestVertex> v = busyScene();
+  for (auto& tv : v) tv.color.w = 1.0f;
+  for (CompareOp op : {CompareOp::less, CompareOp::lessOrEqual, CompareOp::greater, CompareOp::always}) {
+    for (bool depthTest : {true, false}) {
+      for (bool simd : {true, false}) {
+        setSimdEnabled(simd);
+        PipelineState st;
+        st.depth = {depthTest, true, op};
+        ColorTarget a(333, 257, Format::rgba8Unorm), b(333, 257, Format::rgba8Unorm);
+        DepthTarget da(333, 257), db(333, 257);
+        da.clear(op == CompareOp::greater ? 0.0f : 1.0f);
+        db.clear(op == CompareOp::greater ? 0.0f : 1.0f);
+        DrawStats hsr = drawList(v, st, Framebuffer{&a, &da}, ColorFS{});
+        DrawStats imm = drawList(v, st, Framebuffer{&b, &db}, ImmediateColorFS{});
+        EXPECT_TRUE(std::equal(a.data(), a.data() + a.sizeBytes(), b.data())) << int(op);
+        EXPECT_TRUE(std::equal(da.data(), da.data() + 333 * 257, db.data())) << int(op);
+        // The point of it: fewer invocations for the same picture.
+        EXPECT_LT(hsr.fragments, imm.fragments) << int(op) << " depth " << depthTest;
+      }
+    }
+  }
+  setSimdEnabled(true);
+}

@@ -66,7 +66,7 @@ glm::ivec3 where(const glm::vec4& c) { return glm::ivec3(int(c.x), int(c.y), int
 // A direction into the middle of each face reads that face's centre texel; a direction towards
 // the face's (s, t) = (0, 0) corner, written out from the spec's table by hand, reads texel (0, 0),
 // and towards (1, 0) and (0, 1) texels (4, 0) and (0, 4).
-TEST(Cube, FacesAndOrientationFollowTheSpecTable) {
+TEST(cube, FacesAndOrientationFollowTheSpecTable) {
   const TextureCube t = indexCube(5);
   const CubeSampler s = nearestSampler();
   const glm::vec3 centre[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
@@ -101,7 +101,7 @@ TEST(Cube, FacesAndOrientationFollowTheSpecTable) {
 
 // The spec's recommended tie rule: rz wins over ry and rx, then ry wins over rx. The sign bit of
 // the winning component picks the face.
-TEST(Cube, TiesFollowTheSpecRule) {
+TEST(cube, TiesFollowTheSpecRule) {
   struct Case {
     glm::vec3 d;
     int face;
@@ -123,7 +123,7 @@ TEST(Cube, TiesFollowTheSpecRule) {
 
 // Leaving a face across any edge and coming back across the same edge is the identity, and the
 // neighbour of an edge texel is on the face the edge's direction selects.
-TEST(Cube, AdjacentTexelsAreConsistent) {
+TEST(cube, AdjacentTexelsAreConsistent) {
   for (int n : {1, 2, 5, 8}) {
     for (int f = 0; f < 6; ++f) {
       for (int k = 0; k < n; ++k) {
@@ -163,7 +163,7 @@ TEST(Cube, AdjacentTexelsAreConsistent) {
 // A lookup exactly on each of the 12 cube edges (two components +-1, the third 0) is a 50/50 blend
 // of the edge texels of the two faces that meet there; each is read independently by a nearest
 // lookup just inside its face.
-TEST(Cube, EdgeLookupsBlendBothFacesHalfAndHalf) {
+TEST(cube, EdgeLookupsBlendBothFacesHalfAndHalf) {
   const TextureCube t = indexCube(5);
   int edges = 0;
   for (int a = 0; a < 3; ++a)
@@ -192,7 +192,7 @@ TEST(Cube, EdgeLookupsBlendBothFacesHalfAndHalf) {
 // A lookup exactly at each of the 8 cube corners: the footprint has three real texels (one per
 // face meeting there) and the missing fourth is their average, so the result is the plain average
 // of the three corner texels, each read by a nearest lookup just inside its face.
-TEST(Cube, CornerLookupsAverageTheThreeFaces) {
+TEST(cube, CornerLookupsAverageTheThreeFaces) {
   const TextureCube t = indexCube(5);
   for (float sx : {-1.0f, 1.0f})
     for (float sy : {-1.0f, 1.0f})
@@ -220,7 +220,7 @@ TEST(Cube, CornerLookupsAverageTheThreeFaces) {
 // by the average of the other three; computed by hand for +Z's (s, t) = (1, 0) corner of a 4x4
 // face: s = 0.96875 gives u - 0.5 = 3.375 (i0 = 3, alpha = 0.375, i0 + 1 = 4 is off the right
 // edge), t = 0.0625 gives v - 0.5 = -0.25 (j0 = -1 is off the top edge, beta = 0.75).
-TEST(Cube, CornerWeightsByHand) {
+TEST(cube, CornerWeightsByHand) {
   const TextureCube t = indexCube(4);
   const float s = 0.96875f, tt = 0.0625f;
   const glm::vec3 d(2.0f * s - 1.0f, -(2.0f * tt - 1.0f), 1.0f);  // +Z: sc = rx, tc = -ry
@@ -248,7 +248,7 @@ TEST(Cube, CornerWeightsByHand) {
 
 // Without seamless filtering a face is a 2D texture with the sampler's address modes: the edge
 // lookup reads only the selected face.
-TEST(Cube, NonSeamlessClampsToTheFace) {
+TEST(cube, NonSeamlessClampsToTheFace) {
   const TextureCube t = indexCube(5);
   CubeSampler s = linearSampler();
   s.seamless = false;
@@ -268,7 +268,7 @@ V3 quadOf(glm::vec3 d, glm::vec3 dx, glm::vec3 dy) {
 // x moves s by 1/16: rho = 4, lambda = 2. Off centre, at (0.5, 0, 1), a step of 1/2 along z moves
 // s = 0.5 * rx / rz + 0.5 by -0.125 through the quotient rule's sc * drc term alone (rho_x = 8),
 // and a step of 1/16 along y moves t by -1/32 (rho_y = 2): lambda = 3.
-TEST(Cube, LodFromTheDerivativeTransformation) {
+TEST(cube, LodFromTheDerivativeTransformation) {
   const TextureCube t = indexCube(64);
   ASSERT_EQ(t.levels(), 7);
   Sampler s;
@@ -303,7 +303,7 @@ TEST(Cube, LodFromTheDerivativeTransformation) {
 
 // 8-bit and sRGB faces: nearest lookups return exactly the stored value (c / 255, or the sRGB
 // table's linear value), as the 2D sampler does.
-TEST(Cube, ByteFormatsDecodeExactly) {
+TEST(cube, ByteFormatsDecodeExactly) {
   std::array<std::vector<uint8_t>, 6> px;
   std::array<const void*, 6> ptr;
   for (int f = 0; f < 6; ++f) {
@@ -341,7 +341,7 @@ void expectFace(const TextureCube& c, int f, int x0, int y0, const Texture2D& sr
 
 }  // namespace
 
-TEST(Cube, VerticalStripAndHorizontalCross) {
+TEST(cube, VerticalStripAndHorizontalCross) {
   const int n = 4;
   const Texture2D strip = idImage(n, 6 * n, 7.0f);
   const TextureCube a = TextureCube::fromVerticalStrip(strip);
@@ -366,7 +366,7 @@ TEST(Cube, VerticalStripAndHorizontalCross) {
 
 // In a horizontal cross every shared edge of the unfolding is the same cube edge: the texels on
 // both sides of the cross's internal seams are neighbours for the sampler too.
-TEST(Cube, HorizontalCrossSeamsAreCubeEdges) {
+TEST(cube, HorizontalCrossSeamsAreCubeEdges) {
   const int n = 4;
   const TextureCube b = TextureCube::fromHorizontalCross(idImage(4 * n, 3 * n, 0.0f));
   // Texel (x, y) of face f came from cross texel (cell x * n + x, cell y * n + y): seams inside
@@ -392,7 +392,7 @@ TEST(Cube, HorizontalCrossSeamsAreCubeEdges) {
   EXPECT_EQ(seams, 5 * n * 2);
 }
 
-TEST(Cube, LoadsSixFiles) {
+TEST(cube, LoadsSixFiles) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("tessera_cube_" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -426,7 +426,7 @@ TEST(Cube, LoadsSixFiles) {
 // orientation the picture continues across every one of the 12 cube edges, so texels facing each
 // other across an edge differ about as much as neighbours inside a face; reversing the edge (the
 // classic orientation bug) makes them differ much more.
-TEST(Cube, RealStripIsContinuousAcrossAllEdges) {
+TEST(cube, RealStripIsContinuousAcrossAllEdges) {
   const std::string path =
       std::string(TESSERA_SHARED_DIR) + "/assets/envmaps/Ryfjallet_strip/Ryfjallet_cubemap.png";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is not here (shared assets only)";
@@ -465,7 +465,7 @@ TEST(Cube, RealStripIsContinuousAcrossAllEdges) {
 }
 
 // Both lane types give identical bits for every lookup, with random directions and footprints.
-TEST(Cube, SimdAndScalarLanesAgreeBitForBit) {
+TEST(cube, SimdAndScalarLanesAgreeBitForBit) {
   std::mt19937 rng(12);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), du(-0.2f, 0.2f);
   std::array<std::vector<uint8_t>, 6> px;

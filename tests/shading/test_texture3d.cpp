@@ -44,7 +44,7 @@ Sampler3D nearest() {
 
 }  // namespace
 
-TEST(Texture3D, MipChainSizes) {
+TEST(texture3d, MipChainSizes) {
   EXPECT_EQ(fullMipCount3D(1, 1, 1), 1);
   EXPECT_EQ(fullMipCount3D(8, 4, 2), 4);  // 8x4x2, 4x2x1, 2x1x1, 1x1x1
   EXPECT_EQ(fullMipCount3D(5, 3, 9), 4);  // 5x3x9, 2x1x4, 1x1x2, 1x1x1
@@ -59,7 +59,7 @@ TEST(Texture3D, MipChainSizes) {
 }
 
 // Generated levels are 2x2x2 box averages; odd axes drop their last slice, as the 2D pyramid does.
-TEST(Texture3D, GeneratedMipsAreBoxAverages) {
+TEST(texture3d, GeneratedMipsAreBoxAverages) {
   std::vector<float> v;
   for (int i = 0; i < 3 * 2 * 2; ++i) v.push_back(float(i * i));  // 3x2x2, one channel
   const Texture3D t = Texture3D::fromPixels(3, 2, 2, 1, 4, v.data());
@@ -79,7 +79,7 @@ TEST(Texture3D, GeneratedMipsAreBoxAverages) {
   EXPECT_EQ(t8.texel(1, 0, 0, 0).x, unorm8ToFloat(4));  // 31 / 8 = 3.875 -> 4
 }
 
-TEST(Texture3D, NearestAddressingAndWrapModes) {
+TEST(texture3d, NearestAddressingAndWrapModes) {
   const Texture3D t = indexVolume(4, 3, 5);
   Sampler3D s = nearest();
   EXPECT_EQ(at(t, s, {0.1f, 0.5f, 0.5f}), glm::vec4(0, 1, 2, 0));
@@ -108,7 +108,7 @@ TEST(Texture3D, NearestAddressingAndWrapModes) {
 // The eight weights of a linear lookup, by hand: u = 0.4 * 4 - 0.5 = 1.1 (i0 = 1, alpha = 0.1),
 // v = 0.75 * 2 - 0.5 = 1.0 (j0 = 1, beta = 0), w = 0.45 * 4 - 0.5 = 1.3 (k0 = 1, gamma = 0.3),
 // checked on a texture of unrelated random values so no weight can hide.
-TEST(Texture3D, LinearWeightsByHand) {
+TEST(texture3d, LinearWeightsByHand) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> val(0.0f, 100.0f);
   std::vector<glm::vec4> px(4 * 2 * 4);
@@ -139,7 +139,7 @@ TEST(Texture3D, LinearWeightsByHand) {
 // Mipmapping: textureLod between two levels mixes them (A holds the level), and the implicit LOD
 // of a known footprint: a step of 1/16 in r on a depth of 64 is 4 texels, so lambda = 2 even with
 // s and t constant (the third coordinate counts).
-TEST(Texture3D, MipmappingAndLod) {
+TEST(texture3d, MipmappingAndLod) {
   const Texture3D t = indexVolume(16, 16, 64);
   Sampler3D s;
   s.sampler.mipmapMode = MipmapMode::linear;
@@ -160,7 +160,7 @@ TEST(Texture3D, MipmappingAndLod) {
   EXPECT_EQ(lane0(textureGrad(t, s, q, dx * 6.0f, dy)).w, 3.0f);  // rho = 6 sqrt(2): 3.08 -> 3
 }
 
-TEST(Texture3D, TexelFetch) {
+TEST(texture3d, TexelFetch) {
   const Texture3D t = indexVolume(4, 4, 4);
   using I = simd::qint;
   // Level 1 is 2x2x2: lanes 1 (x = 3) and 3 (x = 4) are outside and give 0.
@@ -173,7 +173,7 @@ TEST(Texture3D, TexelFetch) {
   EXPECT_EQ(none.w[0], 0.0f);
 }
 
-TEST(Texture3D, SimdAndScalarLanesAgreeBitForBit) {
+TEST(texture3d, SimdAndScalarLanesAgreeBitForBit) {
   std::mt19937 rng(9);
   std::vector<uint8_t> bytes(8 * 6 * 5 * 4);
   for (uint8_t& b : bytes) b = uint8_t(rng());

@@ -10,6 +10,7 @@
 //       // Optional declarations, as a shader compiler would derive them:
 //       static constexpr bool discards = false;     // calls frag.discard(...)
 //       static constexpr bool writesDepth = false;  // writes frag.gl_FragDepth
+//       static constexpr bool sideEffects = false;  // writes memory other than frag (see below)
 //     };
 //
 // It runs once per 2x2 quad, on all four lanes at once: lanes whose pixel the triangle does not
@@ -18,7 +19,11 @@
 // type whose instance for float is what the vertex functor returns (see pipeline.h).
 //
 // Early depth testing happens when the functor neither discards nor writes depth, as on a GPU;
-// otherwise the depth test runs after it.
+// otherwise the depth test runs after it. A functor that is also free of side effects (the
+// default assumption: it only writes `frag`) and draws without blending lets a tile remove hidden
+// surfaces first and shade only the fragments that end up visible, as tile-based GPUs do: the
+// image is bit-identical, the functor runs less. Declare `sideEffects = true` for a functor whose
+// invocations themselves matter (one that records into a buffer, say).
 #pragma once
 
 #include <cstdint>
@@ -93,6 +98,11 @@ namespace detail {
 template <class FS>
 constexpr bool fsDiscards() {
   if constexpr (requires { FS::discards; }) return FS::discards;
+  return false;
+}
+template <class FS>
+constexpr bool fsHasSideEffects() {
+  if constexpr (requires { FS::sideEffects; }) return FS::sideEffects;
   return false;
 }
 template <class FS>

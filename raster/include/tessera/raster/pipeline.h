@@ -115,22 +115,72 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
   tileStats.assign(size_t(grid.count()), DrawStats{});
   const SetupChunk* chunks = scratch.chunks.data();
   const size_t chunkCount = scratch.chunkCount;
+  // Hidden-surface removal (as tile-based GPUs do it): when the result of a pixel is simply the
+  // colour of the last fragment that passed the depth test, a tile first resolves visibility for
+  // all its triangles and then shades only the winners. Every written value is bit-identical to
+  // shading in submission order; the functor just runs less often.
+  constexpr bool kPure = !fsDiscards<FS>() && !fsWritesDepth<FS>() && !fsHasSideEffects<FS>();
+  const bool hsr = kPure && !plan.shade.blend.enable;
+
   parallelFor(size_t(grid.count()), [&](size_t tile) {
     const int32_t tx = int32_t(tile) % grid.tilesX, ty = int32_t(tile) / grid.tilesX;
+    const int32_t ox = grid.originX + tx * kTileSize, oy = grid.originY + ty * kTileSize;
     PixelRect area;
-    area.x0 = std::max(grid.originX + tx * kTileSize, plan.bounds.x0);
-    area.y0 = std::max(grid.originY + ty * kTileSize, plan.bounds.y0);
-    area.x1 = std::min(grid.originX + (tx + 1) * kTileSize - 1, plan.bounds.x1);
-    area.y1 = std::min(grid.originY + (ty + 1) * kTileSize - 1, plan.bounds.y1);
+    area.x0 = std::max(ox, plan.bounds.x0);
+    area.y0 = std::max(oy, plan.bounds.y0);
+    area.x1 = std::min(ox + kTileSize - 1, plan.bounds.x1);
+    area.y1 = std::min(oy + kTileSize - 1, plan.bounds.y1);
     DrawStats& stats = tileStats[tile];
     QuadShader<T, VT, FS, Trace> shader(plan.shade, fs, plan.target, trace, traceX, traceY);
-    for (size_t c = 0; c < chunkCount; ++c) {
-      const SetupChunk& chunk = chunks[c];
-      for (uint32_t i = chunk.binOffset[tile]; i < chunk.binOffset[tile + 1]; ++i) {
-        const TriangleSetup& t = chunk.triangles[chunk.binItems[i]];
-        rasterizeTriangle<T>(t, chunk.varyings.data() + t.varyings, area, shader, stats);
+    auto rowsOf = [&](int32_t qy) { return shader.rows(qy); };
+    auto forEachTriangle = [&](auto&& body) {
+      uint32_t k = 0;
+      for (size_t c = 0; c < chunkCount; ++c) {
+        const SetupChunk& chunk = chunks[c];
+        for (uint32_t i = chunk.binOffset[tile]; i < chunk.binOffset[tile + 1]; ++i, ++k)
+          body(chunk.triangles[chunk.binItems[i]], chunk.varyings.data(), k);
       }
+    };
+    if (!hsr) {
+      forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t) {
+        const float* v = vary + t.varyings;
+        rasterizeTriangle<T>(t, area, rowsOf, [&](int32_t qx, int32_t qy, unsigned mask,
+                                                  const QuadRows& rows) {
+          shader.shade(t, v, qx, qy, mask, rows, stats);
+        });
+      });
+      return;
     }
+    // Pass 1: depth test and depth writes, recording which triangle owns each pixel.
+    thread_local std::vector<uint32_t> winner;
+    thread_local std::vector<uint8_t> wins;
+    winner.assign(size_t(kTileSize) * kTileSize, ~0u);
+    uint32_t count = 0;
+    forEachTriangle([&](const TriangleSetup& t, const float*, uint32_t k) {
+      rasterizeTriangle<T>(t, area, rowsOf, [&](int32_t qx, int32_t qy, unsigned mask,
+                                                const QuadRows& rows) {
+        shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy, stats);
+      });
+      count = k + 1;
+    });
+    if (!plan.target.color && !fsHasSideEffects<FS>()) return;  // depth only: nothing to shade
+    wins.assign(count, 0);
+    for (uint32_t w : winner)
+      if (w != ~0u) wins[w] = 1;
+    // Pass 2: shade each triangle's quads on the lanes it won.
+    forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t k) {
+      if (!wins[k]) return;
+      const float* v = vary + t.varyings;
+      rasterizeTriangle<T>(t, area, rowsOf, [&](int32_t qx, int32_t qy, unsigned mask,
+                                                const QuadRows& rows) {
+        const uint32_t* w0 = winner.data() + size_t(qy - oy) * kTileSize + size_t(qx - ox);
+        unsigned own = (w0[0] == k ? 1u : 0u) | (w0[1] == k ? 2u : 0u) |
+                       (w0[kTileSize] == k ? 4u : 0u) | (w0[kTileSize + 1] == k ? 8u : 0u);
+        if (qy + 1 > area.y1) own &= 3u;  // the row below the tile's last row is not this tile's
+        own &= mask;
+        if (own) shader.shade(t, v, qx, qy, own, rows, stats, true);
+      });
+    });
   });
   DrawStats total;
   for (const DrawStats& s : tileStats) total += s;  // tile order: deterministic

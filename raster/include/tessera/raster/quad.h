@@ -60,7 +60,7 @@ struct TargetView {
   Format format = Format::rgba8Unorm;
   float* depth = nullptr;
   size_t depthPitch = 0;  // floats
-  int32_t height = 0;
+  int32_t width = 0, height = 0;
   bool flipY = false;  // GL: window row y is picture row height - 1 - y
   int32_t pictureRow(int32_t y) const { return flipY ? height - 1 - y : y; }
   uint8_t* colorAt(int32_t x, int32_t y) const {
@@ -70,6 +70,29 @@ struct TargetView {
     return depth + size_t(pictureRow(y)) * depthPitch + size_t(x);
   }
 };
+
+/// The target rows of one quad row: window rows qy (lanes 0, 1) and qy + 1 (lanes 2, 3), at x = 0.
+/// When qy + 1 lies outside the target (odd heights), both point at row qy.
+struct QuadRows {
+  uint8_t* color[2] = {nullptr, nullptr};
+  float* depth[2] = {nullptr, nullptr};
+  bool bothRows = true;  // row qy + 1 exists
+};
+
+inline QuadRows quadRows(const TargetView& tv, int32_t qy) {
+  QuadRows r;
+  r.bothRows = qy + 1 < tv.height;
+  const int32_t y1 = r.bothRows ? qy + 1 : qy;
+  if (tv.color) {
+    r.color[0] = tv.colorAt(0, qy);
+    r.color[1] = tv.colorAt(0, y1);
+  }
+  if (tv.depth) {
+    r.depth[0] = tv.depthAt(0, qy);
+    r.depth[1] = tv.depthAt(0, y1);
+  }
+  return r;
+}
 
 /// Per-draw state of the fragment and output-merger stages.
 struct ShadeState {
@@ -99,9 +122,11 @@ class QuadShader {
              int32_t traceX, int32_t traceY)
       : st_(st), fs_(fs), tv_(tv), trace_(trace), traceX_(traceX), traceY_(traceY) {}
 
-  /// Shades the quad with top-left (window) pixel (qx, qy); `mask` = covered lanes.
+  /// Shades the quad with top-left (window) pixel (qx, qy); `mask` = covered lanes. With
+  /// `depthResolved` (the second pass of hidden-surface removal) the depth test has already been
+  /// done by resolve() and `mask` holds exactly the lanes this triangle wins.
   void shade(const TriangleSetup& t, const float* vary, int32_t qx, int32_t qy, unsigned mask,
-             DrawStats& stats) {
+             const QuadRows& rows, DrawStats& stats, bool depthResolved = false) {
     const unsigned covered = mask;
     // Lane pixels relative to the triangle's reference pixel (small integers: exact).
     const T dx = T(float(qx - t.refX)) + T(0.0f, 1.0f, 0.0f, 1.0f);
@@ -111,24 +136,22 @@ class QuadShader {
     T z = T(t.z0) + l1 * T(t.dz1) + l2 * T(t.dz2);
     z = min(max(z, T(st_.minDepth)), T(st_.maxDepth));
 
-    uint8_t* cpx[4] = {nullptr, nullptr, nullptr, nullptr};
-    float* dpx[4] = {nullptr, nullptr, nullptr, nullptr};
-    lanePointers(qx, qy, mask, cpx, dpx);
+    // All four pixels inside the target: whole-quad vector loads and stores are safe. Otherwise
+    // (odd sizes, at the target's right or top edge) lanes are accessed one by one.
+    const bool full = rows.bothRows && qx + 1 < tv_.width;
 
     // Early depth.
-    alignas(16) float stored[4] = {0, 0, 0, 0};
-    const bool depthTest = st_.depth.testEnable && tv_.depth;
-    if (depthTest) {
-      for (int i = 0; i < 4; ++i) stored[i] = *dpx[i];
-    }
+    const bool depthTest = st_.depth.testEnable && tv_.depth && !depthResolved;
+    T stored(0.0f);
+    if (depthTest) stored = loadDepth(rows, qx, mask, full);
     if constexpr (!kLateDepth) {
       if (depthTest) {
-        unsigned pass = depthCompare(st_.depth.compareOp, z, T::load(stored)).bits();
+        unsigned pass = depthCompare(st_.depth.compareOp, z, stored).bits();
         if constexpr (Trace::enabled) traceEarly(t, qx, qy, covered, z, stored, pass);
         stats.earlyRejected += popcount4(mask & ~pass);
         mask &= pass;
         if (!mask) return;
-        if (st_.depth.writeEnable) writeDepth(z, mask, dpx);
+        if (st_.depth.writeEnable) storeDepth(rows, qx, z, stored, mask, full);
       }
     }
 
@@ -181,38 +204,115 @@ class QuadShader {
         fragDepth = min(max(frag.gl_FragDepth, T(st_.minDepth)), T(st_.maxDepth));
       }
       if (depthTest) {
-        depthPass = live & depthCompare(st_.depth.compareOp, fragDepth, T::load(stored)).bits();
-        if (st_.depth.writeEnable && depthPass) writeDepth(fragDepth, depthPass, dpx);
+        depthPass = live & depthCompare(st_.depth.compareOp, fragDepth, stored).bits();
+        if (st_.depth.writeEnable && depthPass) storeDepth(rows, qx, fragDepth, stored, depthPass, full);
       }
     }
-    if constexpr (Trace::enabled) traceShaded(t, qx, qy, covered, mask, killed, depthPass, fragDepth,
-                                              stored, values, frag.color);
-    if (tv_.color && depthPass) mergeColor(tv_.format, st_.blend, frag.color, depthPass, cpx);
+    if constexpr (Trace::enabled) {
+      if (depthResolved) {
+        traceResolvedShading(qx, qy, mask, values, frag.color);
+      } else {
+        traceShaded(t, qx, qy, covered, mask, killed, depthPass, fragDepth, stored, values,
+                    frag.color);
+      }
+    }
+    if (tv_.color && depthPass) storeColor(rows, qx, frag.color, depthPass, full);
     stats.written += popcount4(depthPass);
   }
+
+  /// Hidden-surface removal, pass 1: the depth test and depth write of the quad, as shade() would
+  /// do them, recording in `winner` (the tile's pixels, row stride kTileSize, origin (ox, oy)) that
+  /// triangle `k` of the tile now owns the lanes that passed. No shading.
+  void resolve(const TriangleSetup& t, uint32_t k, int32_t qx, int32_t qy, unsigned mask,
+               const QuadRows& rows, uint32_t* winner, int32_t ox, int32_t oy, DrawStats& stats) {
+    const unsigned covered = mask;
+    const T dx = T(float(qx - t.refX)) + T(0.0f, 1.0f, 0.0f, 1.0f);
+    const T dy = T(float(qy - t.refY)) + T(0.0f, 0.0f, 1.0f, 1.0f);
+    const T l1 = T(t.l1r) + T(t.l1x) * dx + T(t.l1y) * dy;
+    const T l2 = T(t.l2r) + T(t.l2x) * dx + T(t.l2y) * dy;
+    T z = T(t.z0) + l1 * T(t.dz1) + l2 * T(t.dz2);
+    z = min(max(z, T(st_.minDepth)), T(st_.maxDepth));
+    const bool full = rows.bothRows && qx + 1 < tv_.width;
+    if (st_.depth.testEnable && tv_.depth) {
+      T stored = loadDepth(rows, qx, mask, full);
+      unsigned pass = depthCompare(st_.depth.compareOp, z, stored).bits();
+      if constexpr (Trace::enabled) traceResolve(t, k, qx, qy, covered, z, stored, pass);
+      stats.earlyRejected += popcount4(mask & ~pass);
+      mask &= pass;
+      if (!mask) return;
+      if (st_.depth.writeEnable) storeDepth(rows, qx, z, stored, mask, full);
+    } else if constexpr (Trace::enabled) {
+      traceResolve(t, k, qx, qy, covered, z, T(0.0f), covered);
+    }
+    uint32_t* w0 = winner + size_t(qy - oy) * kTileSize + size_t(qx - ox);
+    if (mask & 1u) w0[0] = k;
+    if (mask & 2u) w0[1] = k;
+    if (mask & 4u) w0[kTileSize] = k;
+    if (mask & 8u) w0[kTileSize + 1] = k;
+  }
+
+  /// The target rows of the quad row at window y = qy.
+  QuadRows rows(int32_t qy) const { return quadRows(tv_, qy); }
 
  private:
   // Baseline x86-64 has no popcnt instruction; a 16-entry table is faster than libgcc's call.
   static unsigned popcount4(unsigned m) { return (0x4332322132212110ull >> ((m & 15u) * 4)) & 15u; }
 
-  void lanePointers(int32_t qx, int32_t qy, unsigned mask, uint8_t* cpx[4], float* dpx[4]) const {
-    // Uncovered lanes may lie outside the target (odd sizes, the bounds' edges): they point at the
-    // first covered lane's pixel, which is read for the quad's vector loads but never written
-    // through them.
-    const int first = __builtin_ctz(mask);
-    for (int i = 0; i < 4; ++i) {
-      int j = ((mask >> i) & 1u) ? i : first;
-      int32_t x = qx + (j & 1), y = qy + (j >> 1);
-      if (tv_.color) cpx[i] = tv_.colorAt(x, y);
-      if (tv_.depth) dpx[i] = tv_.depthAt(x, y);
-    }
+  float* depthLane(const QuadRows& rows, int32_t qx, int lane) const {
+    return rows.depth[lane >> 1] + qx + (lane & 1);
+  }
+  uint8_t* colorLane(const QuadRows& rows, int32_t qx, int lane) const {
+    return rows.color[lane >> 1] + size_t(qx + (lane & 1)) * tv_.colorBpp;
   }
 
-  static void writeDepth(T z, unsigned mask, float* const dpx[4]) {
+  T loadDepth(const QuadRows& rows, int32_t qx, unsigned mask, bool full) const {
+    if (full) return T::load2x2(rows.depth[0] + qx, rows.depth[1] + qx);
+    // Lanes outside the target read the first covered lane's pixel instead (never written).
+    alignas(16) float d[4];
+    const int first = __builtin_ctz(mask);
+    for (int i = 0; i < 4; ++i) d[i] = *depthLane(rows, qx, ((mask >> i) & 1u) ? i : first);
+    return T::load(d);
+  }
+
+  void storeDepth(const QuadRows& rows, int32_t qx, T z, T stored, unsigned mask, bool full) const {
+    if (full) {
+      // The tile owns all four pixels: write back the old values where the mask is clear.
+      select(qbool_for<T>::fromBits(mask), z, stored).store2x2(rows.depth[0] + qx, rows.depth[1] + qx);
+      return;
+    }
     alignas(16) float zs[4];
     z.store(zs);
     for (int i = 0; i < 4; ++i)
-      if ((mask >> i) & 1u) *dpx[i] = zs[i];
+      if ((mask >> i) & 1u) *depthLane(rows, qx, i) = zs[i];
+  }
+
+  void storeColor(const QuadRows& rows, int32_t qx, const glm::vec<4, T>& c, unsigned mask,
+                  bool full) const {
+    using I = qint_for<T>;
+    if (tv_.format == Format::rgba8Unorm && !st_.blend.enable && st_.blend.writeMask == RGBA) {
+      // UNORM8 in lanes: round(clamp(c, 0, 1) * 255), as floatToUnorm8 (NaN -> 0 through max's
+      // operand order), packed R lowest.
+      auto unorm = [](T v) {
+        return toInt(min(max(v, T(0.0f)), T(1.0f)) * T(255.0f) + T(0.5f));
+      };
+      I px = unorm(c.x) | (unorm(c.y) << 8) | (unorm(c.z) << 16) | (unorm(c.w) << 24);
+      auto* r0 = reinterpret_cast<uint32_t*>(rows.color[0]) + qx;
+      auto* r1 = reinterpret_cast<uint32_t*>(rows.color[1]) + qx;
+      if (full) {
+        I old = I::load2x2(r0, r1);
+        select(qbool_for<T>::fromBits(mask), px, old).store2x2(r0, r1);
+        return;
+      }
+      alignas(16) int32_t p[4];
+      px.store(p);
+      for (int i = 0; i < 4; ++i)
+        if ((mask >> i) & 1u) *reinterpret_cast<uint32_t*>(colorLane(rows, qx, i)) = uint32_t(p[i]);
+      return;
+    }
+    uint8_t* px[4];
+    const int first = __builtin_ctz(mask);
+    for (int i = 0; i < 4; ++i) px[i] = colorLane(rows, qx, ((mask >> i) & 1u) ? i : first);
+    mergeColor(tv_.format, st_.blend, c, mask, px);
   }
 
   // --- trace hooks (compiled only for an enabled trace policy) ---
@@ -222,7 +322,7 @@ class QuadShader {
     return int(dx + 2 * dy);
   }
   void traceEarly(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered, T z,
-                  const float* stored, unsigned pass) {
+                  T stored, unsigned pass) {
     int lane = traceLane(qx, qy);
     if (lane < 0 || !((covered >> lane) & 1u) || ((pass >> lane) & 1u)) return;
     // Rejected by early depth: the functor will not run for this quad's lane.
@@ -236,7 +336,7 @@ class QuadShader {
   }
   void traceShaded(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered,
                    unsigned mask, unsigned killed, unsigned depthPass, T depth,
-                   const float* stored, const T* values, const glm::vec<4, T>& color) {
+                   T stored, const T* values, const glm::vec<4, T>& color) {
     int lane = traceLane(qx, qy);
     if (lane < 0 || !((mask >> lane) & 1u)) return;
     FragmentRecord r = baseRecord(t, qx, qy, lane, covered);
@@ -252,6 +352,40 @@ class QuadShader {
     for (uint32_t k = 0; k < kStride; ++k) r.varyings.push_back(values[k][lane]);
     r.color = glm::vec4(color.x[lane], color.y[lane], color.z[lane], color.w[lane]);
     trace_->fragments.push_back(std::move(r));
+  }
+  // Pass 1 records every covered fragment of the pixel with its depth test; pass 2 completes the
+  // record of the one that won (the others were never shaded: their surface was hidden).
+  void traceResolve(const TriangleSetup& t, uint32_t k, int32_t qx, int32_t qy, unsigned covered,
+                    T z, T stored, unsigned pass) {
+    int lane = traceLane(qx, qy);
+    if (lane < 0 || !((covered >> lane) & 1u)) return;
+    FragmentRecord r = baseRecord(t, qx, qy, lane, covered);
+    const bool depthTest = st_.depth.testEnable && tv_.depth;
+    r.depth = z[lane];
+    r.storedDepth = stored[lane];
+    r.depthTested = depthTest;
+    r.earlyDepth = depthTest;
+    r.depthPassed = (pass >> lane) & 1u;
+    if (r.depthPassed) {
+      // The previous owner of the pixel will not be shaded after all.
+      for (FragmentRecord& f : trace_->fragments) f.pendingWinner = false;
+      r.pendingWinner = true;
+    }
+    (void)k;
+    trace_->fragments.push_back(std::move(r));
+  }
+  void traceResolvedShading(int32_t qx, int32_t qy, unsigned mask, const T* values,
+                            const glm::vec<4, T>& color) {
+    int lane = traceLane(qx, qy);
+    if (lane < 0 || !((mask >> lane) & 1u)) return;
+    for (FragmentRecord& r : trace_->fragments) {
+      if (!r.pendingWinner || r.drawIndex != trace_->drawIndex) continue;
+      r.pendingWinner = false;
+      r.shaded = true;
+      r.written = tv_.color != nullptr;
+      for (uint32_t k = 0; k < kStride; ++k) r.varyings.push_back(values[k][lane]);
+      r.color = glm::vec4(color.x[lane], color.y[lane], color.z[lane], color.w[lane]);
+    }
   }
   FragmentRecord baseRecord(const TriangleSetup& t, int32_t qx, int32_t qy, int lane,
                             unsigned covered) const {
@@ -274,10 +408,11 @@ class QuadShader {
 };
 
 /// Rasterizes triangle `t` inside `area` (a tile intersected with the draw's bounds; its origin is
-/// a multiple of 8) and calls shader.shade for every quad with a covered pixel, row by row.
-template <class T, class Shader>
-void rasterizeTriangle(const TriangleSetup& t, const float* vary, const PixelRect& area,
-                       Shader& shader, DrawStats& stats) {
+/// a multiple of 8) and calls visit(qx, qy, mask, rows) for every quad with a covered pixel, row by
+/// row, where rows = rowsOf(qy).
+template <class T, class RowsOf, class Visit>
+void rasterizeTriangle(const TriangleSetup& t, const PixelRect& area, const RowsOf& rowsOf,
+                       Visit&& visit) {
   using I = qint_for<T>;
   PixelRect r;
   r.x0 = std::max(t.bbox.x0, area.x0);
@@ -326,6 +461,7 @@ void rasterizeTriangle(const TriangleSetup& t, const float* vary, const PixelRec
         }
       }
       for (int32_t qy = qy0; qy <= qy1; qy += 2) {
+        const QuadRows rows = rowsOf(qy);
         I e0 = ev[0], e1 = ev[1], e2 = ev[2];
         for (int32_t qx = qx0; qx <= qx1; qx += 2) {
           unsigned mask = 15u;
@@ -343,7 +479,7 @@ void rasterizeTriangle(const TriangleSetup& t, const float* vary, const PixelRec
             if (qy < area.y0) mask &= ~0x3u;
             if (qy + 1 > area.y1) mask &= ~0xCu;
           }
-          if (mask) shader.shade(t, vary, qx, qy, mask, stats);
+          if (mask) visit(qx, qy, mask, rows);
         }
         for (int k = 0; k < 3; ++k) ev[k] += stepY[k];
       }

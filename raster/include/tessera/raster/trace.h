@@ -38,10 +38,14 @@ struct FragmentRecord {
   bool written = false;        // reached the colour target
   std::vector<float> varyings; // the interpolated inputs of this lane, as floats
   glm::vec4 color{0.0f};       // the functor's output for this lane
+  /// Internal: during hidden-surface removal, the fragment that currently owns the pixel.
+  bool pendingWinner = false;
 };
 
 /// Records the fragments of one pixel, given in output-image coordinates ((0, 0) = top-left of
-/// the written picture, in both conventions).
+/// the written picture, in both conventions). When a draw removes hidden surfaces before shading
+/// (see docs/architecture.md), fragments that passed the depth test but were covered later by
+/// another in the same tile have shaded == false: their functor never ran.
 struct PixelTrace {
   static constexpr bool enabled = true;
   int32_t x = 0, y = 0;

@@ -74,6 +74,15 @@ struct qint {
     return t[lane];
   }
   void store(int32_t* p) const { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+  static qint load2x2(const uint32_t* r0, const uint32_t* r1) {
+    __m128i lo = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(r0));
+    __m128i hi = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(r1));
+    return qint(_mm_unpacklo_epi64(lo, hi));
+  }
+  void store2x2(uint32_t* r0, uint32_t* r1) const {
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(r0), v);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(r1), _mm_unpackhi_epi64(v, v));
+  }
   friend qint operator+(qint a, qint b) { return qint(_mm_add_epi32(a.v, b.v)); }
   friend qint operator-(qint a, qint b) { return qint(_mm_sub_epi32(a.v, b.v)); }
   friend qint operator-(qint a) { return qint(_mm_sub_epi32(_mm_setzero_si128(), a.v)); }
@@ -108,6 +117,15 @@ struct qfloat {
   qfloat(float a, float b, float c, float d) : v(_mm_setr_ps(a, b, c, d)) {}
   static qfloat load(const float* p) { return qfloat(_mm_loadu_ps(p)); }
   void store(float* p) const { _mm_storeu_ps(p, v); }
+  /// A quad's pixels from two rows: lanes 0, 1 from r0[0..1], lanes 2, 3 from r1[0..1].
+  static qfloat load2x2(const float* r0, const float* r1) {
+    __m128 lo = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(r0)));
+    return qfloat(_mm_loadh_pi(lo, reinterpret_cast<const __m64*>(r1)));
+  }
+  void store2x2(float* r0, float* r1) const {
+    _mm_storel_pi(reinterpret_cast<__m64*>(r0), v);
+    _mm_storeh_pi(reinterpret_cast<__m64*>(r1), v);
+  }
   float operator[](int lane) const {
     alignas(16) float t[4];
     _mm_store_ps(t, v);
@@ -247,6 +265,15 @@ struct qint {
   int32_t operator[](int lane) const { return v[lane]; }
   int32_t& operator[](int lane) { return v[lane]; }
   void store(int32_t* p) const { std::memcpy(p, v, sizeof v); }
+  static qint load2x2(const uint32_t* r0, const uint32_t* r1) {
+    return qint(int32_t(r0[0]), int32_t(r0[1]), int32_t(r1[0]), int32_t(r1[1]));
+  }
+  void store2x2(uint32_t* r0, uint32_t* r1) const {
+    r0[0] = uint32_t(v[0]);
+    r0[1] = uint32_t(v[1]);
+    r1[0] = uint32_t(v[2]);
+    r1[1] = uint32_t(v[3]);
+  }
   // Wrapping arithmetic, as the SIMD instructions do.
   friend qint operator+(qint a, qint b) {
     qint r;
@@ -314,6 +341,13 @@ struct qfloat {
   qfloat(float a, float b, float c, float d) : v{a, b, c, d} {}
   static qfloat load(const float* p) { return qfloat(p[0], p[1], p[2], p[3]); }
   void store(float* p) const { std::memcpy(p, v, sizeof v); }
+  static qfloat load2x2(const float* r0, const float* r1) { return qfloat(r0[0], r0[1], r1[0], r1[1]); }
+  void store2x2(float* r0, float* r1) const {
+    r0[0] = v[0];
+    r0[1] = v[1];
+    r1[0] = v[2];
+    r1[1] = v[3];
+  }
   float operator[](int lane) const { return v[lane]; }
   float& operator[](int lane) { return v[lane]; }
   friend qfloat operator+(qfloat a, qfloat b) {
