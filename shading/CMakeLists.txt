@@ -5,6 +5,7 @@ add_library(tessera_shading STATIC
   src/exactmath.cpp
   src/image_io.cpp
   src/sampler.cpp
+  src/sampler_avx2.cpp
   src/texture.cpp
 )
 add_library(tessera::shading ALIAS tessera_shading)
@@ -15,4 +16,7 @@ target_link_libraries(tessera_shading PUBLIC glm::glm tessera_flags PRIVATE Open
 set_target_properties(tessera_shading PROPERTIES EXPORT_NAME shading OUTPUT_NAME tessera_shading)
 install(TARGETS tessera_shading EXPORT tesseraTargets)
 install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The AVX2 kernels: compiled for AVX2 (no FMA: contraction stays off), called only on CPUs that
+# have it. They give the same bits as the SSE2 and scalar paths.
+set_source_files_properties(src/sampler_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
 include(${CMAKE_CURRENT_SOURCE_DIR}/extra_sources.cmake OPTIONAL)

@@ -3,14 +3,28 @@
 // the bit; tests/shading/test_sampler.cpp checks it.
 #include <emmintrin.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 #include "tessera/shading/color.h"
 #include "tessera/shading/sampler.h"
 
 namespace tessera::detail {
+
+void bilinearPotRepeatAvx2(const uint32_t* texels, int32_t width, int32_t height, int shift,
+                           __m128 sc, __m128 tc, __m128 out[4]);
+
 namespace {
+
+bool avx2Default() {
+  const char* v = std::getenv("TESSERA_AVX2");
+  if (v && (std::strcmp(v, "0") == 0 || std::strcmp(v, "off") == 0)) return false;
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+std::atomic<bool> gAvx2{avx2Default()};
 
 // --- Wrap modes on integer texel coordinates (Vulkan's table) ---------------------------------
 
@@ -167,6 +181,15 @@ glm::vec<4, simd::qfloat> bilinearBytesSse(const LevelView& lv, const Sampler& s
                                            simd::qfloat tc) {
   using simd::qfloat;
   using simd::qint;
+  const bool pot = (lv.width & (lv.width - 1)) == 0 && (lv.height & (lv.height - 1)) == 0;
+  const bool repeat = s.addressModeU == AddressMode::repeat && s.addressModeV == AddressMode::repeat;
+  if (pot && repeat && gAvx2.load(std::memory_order_relaxed)) {
+    int shift = 0;
+    while ((1 << shift) < lv.width) ++shift;
+    __m128 o[4];
+    bilinearPotRepeatAvx2(lv.bytes, lv.width, lv.height, shift, sc.v, tc.v, o);
+    return {qfloat(o[0]), qfloat(o[1]), qfloat(o[2]), qfloat(o[3])};
+  }
   const qfloat up = sc * qfloat(float(lv.width)) - qfloat(0.5f);
   const qfloat vp = tc * qfloat(float(lv.height)) - qfloat(0.5f);
   const qfloat fu = floor(up), fv = floor(vp);
@@ -178,8 +201,7 @@ glm::vec<4, simd::qfloat> bilinearBytesSse(const LevelView& lv, const Sampler& s
   const qfloat lim(1073741824.0f);
   const qint i0 = toInt(min(max(fu, -lim), lim)), j0 = toInt(min(max(fv, -lim), lim));
   alignas(16) int32_t off[4][4];  // [corner][lane]
-  const bool pot = (lv.width & (lv.width - 1)) == 0 && (lv.height & (lv.height - 1)) == 0;
-  if (pot && s.addressModeU == AddressMode::repeat && s.addressModeV == AddressMode::repeat) {
+  if (pot && repeat) {
     const qint mx(lv.width - 1), my(lv.height - 1);
     int shift = 0;
     while ((1 << shift) < lv.width) ++shift;
@@ -233,6 +255,12 @@ glm::vec<4, T> perLane(const Texture2D& tex, const Sampler& s, T u, T v, T lambd
 }
 
 }  // namespace
+
+bool avx2Enabled() { return gAvx2.load(); }
+void setAvx2Enabled(bool on) {
+  __builtin_cpu_init();
+  gAvx2.store(on && __builtin_cpu_supports("avx2"));
+}
 
 template <>
 glm::vec<4, scalar::qfloat> sample2D(const Texture2D& tex, const Sampler& s, scalar::qfloat u,

@@ -241,7 +241,6 @@ TEST_F(glref_compare, TrilinearPlaneAtAGrazingAngle) {
   const Texture2D tex = Texture2D::fromLevels(TexelFormat::rgba8, levels, size, size);
   ASSERT_EQ(tex.levels(), 9);
 
-
   // A grid over x in [-40, 40], z in [-160, 1], uv = (x, z) / 4; the eye 1 above it, looking
   // almost along it.
   std::vector<PlaneVertex> verts;
@@ -312,16 +311,36 @@ TEST_F(glref_compare, TrilinearPlaneAtAGrazingAngle) {
   cs.print("plane, trilinear RGBA8");
   const LodStats ls = compareLod(lod, glLod, 0.05);
   ls.print("plane, textureQueryLod().y", 0.05);
+  // Sensitivity: half a level of LOD bias must break the colour agreement; and llvmpipe's
+  // textureQueryLod, compared with tessera's per-pixel (fine-derivative) LOD, for the record.
+  Sampler biased = s;
+  biased.mipLodBias = 0.5f;
+  ColorTarget colorBiased(kW, kH, Format::rgba8Unorm), lodPixel(kW, kH, Format::rgba32Float);
+  colorBiased.clear(glm::vec4(0.0f));
+  lodPixel.clear(glm::vec4(0.0f));
+  draw(call, Framebuffer{&colorBiased, nullptr}, PlaneVS{verts.data(), mvp}, PlaneFS{&tex, biased});
+  Sampler perPixel = s;
+  perPixel.lodDerivatives = LodDerivatives::perPixel;
+  draw(call, Framebuffer{&lodPixel, nullptr}, PlaneVS{verts.data(), mvp}, PlaneLodFS{&tex, perPixel});
+  const ColorStats cb = compareRGBA8(colorBiased, glColor);
+  const LodStats lp = compareLod(lodPixel, glLod, 0.05);
+  std::cout << "plane, sensitivity: with LOD bias 0.5, " << 100.0 * cb.within(2) / cb.covered
+            << "% within 2/255; tessera per-pixel LOD vs llvmpipe: max " << lp.maxAbs << ", mean "
+            << lp.meanAbs << "\n";
   float lmin = 1e9f, lmax = -1e9f;
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x)
-      if (lod.read(x, y).w == 1.0f) lmin = std::min(lmin, lod.read(x, y).x), lmax = std::max(lmax, lod.read(x, y).x);
+      if (lod.read(x, y).w == 1.0f) {
+        lmin = std::min(lmin, lod.read(x, y).x);
+        lmax = std::max(lmax, lod.read(x, y).x);
+      }
   std::cout << "plane: LOD range on screen " << lmin << " .. " << lmax << "\n";
   EXPECT_GT(cs.covered, kW * kH / 3);
   EXPECT_LT(cs.onlyOne, kW);  // coverage is the same rule; a few pixels of slack for clipping
   EXPECT_GE(cs.within(2), int(0.99 * cs.covered));
   EXPECT_EQ(ls.over, 0);
   EXPECT_GT(lmax - lmin, 4.0f);  // the footprint spans many levels
+  EXPECT_LT(cb.within(2), int(0.9 * cb.covered));
 }
 
 namespace {
@@ -396,6 +415,26 @@ struct SphereCornerFS {
       }
     }
     frag.color = glm::vec<4, T>(T::load(corner), T::load(edge), T(0.0f), T(1.0f));
+  }
+};
+
+struct SphereNonSeamlessFS {
+  const TextureCube* cube;
+  CubeSampler s;
+  glm::vec3 eye;
+  template <class T>
+  void operator()(const SphereVaryings<T>& in, Fragment<T>& frag) const {
+    frag.color = texture(*cube, s, reflection(in, eye));
+  }
+};
+struct SphereLodQuadFS {
+  const TextureCube* cube;
+  CubeSampler s;
+  glm::vec3 eye;
+  template <class T>
+  void operator()(const SphereVaryings<T>& in, Fragment<T>& frag) const {
+    const glm::vec<2, T> q = textureQueryLod(*cube, s, reflection(in, eye));
+    frag.color = glm::vec<4, T>(q.y, q.x, T(0.0f), T(1.0f));
   }
 };
 
@@ -529,7 +568,8 @@ TEST_F(glref_compare, MirrorSphereWithASeamlessCubeMap) {
   std::vector<int> perPixel;
   const ColorStats cs = compareRGBA8(color, glColor, &perPixel);
   cs.print("sphere, seamless cube RGBA8");
-  int cornerPixels = 0, edgePixels = 0, offCorner = 0, offEdge = 0, offInterior = 0, maxInterior = 0;
+  int cornerPixels = 0, edgePixels = 0, offCorner = 0, offEdge = 0, offInterior = 0;
+  int maxCorner = 0, maxEdge = 0, maxInterior = 0;
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x) {
       const int d = perPixel[size_t(y) * kW + size_t(x)];
@@ -543,39 +583,32 @@ TEST_F(glref_compare, MirrorSphereWithASeamlessCubeMap) {
         else if (edge) ++offEdge;
         else ++offInterior;
       }
-      if (!edge) maxInterior = std::max(maxInterior, d);
+      int& mx = corner ? maxCorner : (edge ? maxEdge : maxInterior);
+      mx = std::max(mx, d);
     }
   std::cout << "sphere: " << edgePixels << " pixels whose footprint crosses a face edge, "
             << cornerPixels << " of them touching a cube corner; beyond 2/255: " << offCorner
             << " at corners, " << offEdge << " at other edges, " << offInterior
-            << " inside faces (max difference inside faces " << maxInterior << ")\n";
+            << " inside faces; max difference " << maxCorner << " at corners, " << maxEdge
+            << " at other edges, " << maxInterior << " inside faces\n";
   const LodStats ls = compareLod(lod, glLod, 0.05);
   ls.print("sphere, textureQueryLod().y", 0.05);
-  if (getenv("TESSERA_DEBUG")) {
-    Sampler pp = s;
-    pp.lodDerivatives = LodDerivatives::perPixel;
-    ColorTarget lod2(kW, kH, Format::rgba32Float);
-    lod2.clear(glm::vec4(0.0f));
-    draw(call, Framebuffer{&lod2, nullptr}, vs, SphereLodFS{&cube, pp, eye});
-    compareLod(lod2, glLod, 0.05).print("DEBUG perPixel", 0.05);
-    // dump a region
-    for (int y = 100; y < 108; ++y) {
-      for (int x = 60; x < 68; ++x) {
-        const float* b = &glLod[(size_t(y) * kW + size_t(x)) * 4];
-        printf("%7.3f/%7.3f/%7.3f ", lod.read(x, y).x, lod2.read(x, y).x, b[0]);
-      }
-      printf("\n");
-    }
-    int hist[10] = {0};
-    for (int y = 0; y < kH; ++y)
-      for (int x = 0; x < kW; ++x) {
-        const float* b = &glLod[(size_t(y) * kW + size_t(x)) * 4];
-        if (b[3] != 1.0f) continue;
-        double d = std::abs(lod.read(x, y).x - b[0]);
-        if (d > 0.05) hist[std::min(9, int(lod.read(x,y).x))]++;
-      }
-    for (int i = 0; i < 10; ++i) printf("lod %d: %d bad\n", i, hist[i]);
-  }
+  // Sensitivity: the same picture sampled without seamless filtering (each face clamped to its
+  // edge) must disagree along the face edges, and one with per-quad LOD (lane 0's for the whole
+  // quad) must disagree in LOD.
+  ColorTarget clamped(kW, kH, Format::rgba8Unorm), lodQuad(kW, kH, Format::rgba32Float);
+  clamped.clear(glm::vec4(0.0f));
+  lodQuad.clear(glm::vec4(0.0f));
+  CubeSampler nonSeamless{s, false};
+  nonSeamless.sampler.addressModeU = nonSeamless.sampler.addressModeV = AddressMode::clampToEdge;
+  draw(call, Framebuffer{&clamped, nullptr}, vs, SphereNonSeamlessFS{&cube, nonSeamless, eye});
+  CubeSampler perQuad{s, true, LodDerivatives::perQuad};
+  draw(call, Framebuffer{&lodQuad, nullptr}, vs, SphereLodQuadFS{&cube, perQuad, eye});
+  const ColorStats cn = compareRGBA8(clamped, glColor);
+  const LodStats lq = compareLod(lodQuad, glLod, 0.05);
+  std::cout << "sphere, sensitivity: without seamless filtering " << cn.covered - cn.within(2)
+            << " pixels beyond 2/255; with per-quad LOD, LOD max difference " << lq.maxAbs
+            << " and " << lq.over << " pixels beyond 0.05\n";
 
   EXPECT_GT(cs.covered, kW * kH / 3);
   EXPECT_LT(cs.onlyOne, kW);
@@ -585,4 +618,6 @@ TEST_F(glref_compare, MirrorSphereWithASeamlessCubeMap) {
   EXPECT_LE(offCorner, 40);     // corners: bounded (llvmpipe averages the three texels too)
   EXPECT_LE(offEdge + offInterior, cs.covered / 200);
   EXPECT_EQ(ls.over, 0);
+  EXPECT_GT(cn.covered - cn.within(2), edgePixels / 4);
+  EXPECT_GT(lq.over, 100);
 }

@@ -277,12 +277,15 @@ TEST(cube, LodFromTheDerivativeTransformation) {
   EXPECT_EQ(textureQueryLod(t, s, p).x[0], 2.0f);
   p = quadOf({0.5f, 0, 1}, {0, 0, 0.5f}, {0, 0.0625f, 0});
   EXPECT_EQ(textureQueryLod(t, s, p).y[0], 3.0f);
-  // Per quad (the default) every lane gets lane 0's LOD; per pixel each lane its own.
-  for (int lane = 1; lane < 4; ++lane) EXPECT_EQ(textureQueryLod(t, s, p).y[lane], 3.0f);
-  Sampler pp = s;
-  pp.lodDerivatives = LodDerivatives::perPixel;
-  EXPECT_EQ(textureQueryLod(t, pp, p).y[0], 3.0f);
-  EXPECT_NE(textureQueryLod(t, pp, p).y[1], 3.0f);  // lane 1 sits at z = 1.5
+  // Per pixel (the cube default) each lane has its own LOD; per quad every lane gets lane 0's.
+  EXPECT_NE(textureQueryLod(t, s, p).y[1], 3.0f);  // lane 1 sits at z = 1.5
+  CubeSampler pq;
+  pq.lodDerivatives = LodDerivatives::perQuad;
+  for (int lane = 0; lane < 4; ++lane) EXPECT_EQ(textureQueryLod(t, pq, p).y[lane], 3.0f);
+  // Sampler::lodDerivatives does not change a cube lookup.
+  Sampler sq = s;
+  sq.lodDerivatives = LodDerivatives::perQuad;
+  EXPECT_NE(textureQueryLod(t, sq, p).y[1], 3.0f);
   // textureGrad with the same derivatives, and the level it reads (A holds the level).
   const V3 dx(Q(0.0f), Q(0.0f), Q(0.5f)), dy(Q(0.0f), Q(0.0625f), Q(0.0f));
   CubeSampler cs;
@@ -485,7 +488,7 @@ TEST(cube, SimdAndScalarLanesAgreeBitForBit) {
     cs.sampler.magFilter = iter % 5 == 0 ? Filter::nearest : Filter::linear;
     cs.sampler.minFilter = iter % 7 == 0 ? Filter::nearest : Filter::linear;
     cs.sampler.mipmapMode = MipmapMode(iter % 3);
-    cs.sampler.lodDerivatives = iter % 2 ? LodDerivatives::perPixel : LodDerivatives::perQuad;
+    cs.lodDerivatives = iter % 2 ? LodDerivatives::perPixel : LodDerivatives::perQuad;
     cs.sampler.lodApproximation = iter % 4 == 3 ? LodApproximation::maxAbs : LodApproximation::exact;
     cs.seamless = iter % 11 != 0;
     cs.sampler.addressModeU = AddressMode(iter % 5);

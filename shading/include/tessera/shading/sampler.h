@@ -56,6 +56,11 @@ inline constexpr float kMaxSamplerLodBias = 16.0f;
 
 namespace detail {
 
+/// Whether the SIMD lanes' sampler uses its AVX2 kernels (on CPUs that have AVX2; the environment
+/// variable TESSERA_AVX2=0 turns them off). Same bits either way; the switch is for tests.
+bool avx2Enabled();
+void setAvx2Enabled(bool on);
+
 /// Filters lanes at normalized (s, t) with per-lane lambda (bias and clamps already applied).
 /// Explicitly instantiated for simd::qfloat and scalar::qfloat in sampler.cpp.
 template <class T>
@@ -68,7 +73,9 @@ inline T lambdaBase(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy, float widt
   T dudy = dsdy * T(width), dvdy = dtdy * T(height);
   T rho;
   if (s.lodApproximation == LodApproximation::exact) {
-    rho = max(sqrt(dudx * dudx + dvdx * dvdx), sqrt(dudy * dudy + dvdy * dvdy));
+    // max(sqrt(a), sqrt(b)) == sqrt(max(a, b)) exactly (sqrt is monotonic and correctly rounded):
+    // one square root instead of two.
+    rho = sqrt(max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy));
   } else {
     rho = max(max(abs(dudx), abs(dvdx)), max(abs(dudy), abs(dvdy)));
   }

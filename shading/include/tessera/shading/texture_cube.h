@@ -1,7 +1,7 @@
 // Cube maps: six square faces with mip chains, and the GLSL lookups on samplerCube.
 //
-// The rules are the Vulkan specification's (chapter "Image Operations"; docs/sampling.md quotes
-// and explains each one):
+// The rules are the Vulkan specification's (chapter "Image Operations"; docs/sampling.md names the
+// sections and explains each rule):
 //   - Face selection ("Cube Map Face Selection"): the major axis is the component of largest
 //     magnitude; ties follow the spec's recommended rule, rz wins over ry and rx, then ry wins
 //     over rx (so (1, 1, 1) selects +Z and (1, 1, 0) selects +Y). The face is the positive one
@@ -23,10 +23,14 @@
 //     missing one is the average of the three (the spec's "should"; llvmpipe does the same).
 //     Nearest filtering within a level clamps to the face's edge. The sampler's address modes are
 //     ignored (as the spec says for cube images) unless seamless filtering is switched off.
-// Implicit LOD (texture(), textureQueryLod) follows the sampler's LodDerivatives: perQuad (the
-// default) evaluates the formula above at lane 0 of the quad with the coarse derivatives of the
-// direction and uses it for the whole quad (what llvmpipe does); perPixel evaluates it per lane
-// with the fine derivatives.
+// Implicit LOD (texture(), textureQueryLod) is per pixel by default for cube maps: each lane
+// evaluates the formula above with its own face and the fine derivatives of the direction. This
+// is CubeSampler::lodDerivatives, not Sampler::lodDerivatives (whose default is perQuad for 2D):
+// the face projection is not linear, so lane 0's LOD can be far from its neighbours' (a quad
+// across a face edge, helper lanes outside a curved mirror's silhouette), and llvmpipe computes
+// cube LOD per pixel for that reason (measured: per-quad LOD differs from it by up to 0.9 levels
+// on a mirror sphere, per-pixel by at most 0.043). perQuad evaluates lane 0 with the coarse
+// derivatives and uses it for the whole quad.
 //
 // Both lane types run the same per-lane scalar kernel (texture_cube.cpp), so simd::qfloat and
 // scalar::qfloat give identical bits.
@@ -102,8 +106,10 @@ class TextureCube {
 /// seamless; VK_EXT_non_seamless_cube_map and GL without GL_TEXTURE_CUBE_MAP_SEAMLESS turn it
 /// off, and then each face is sampled as a 2D texture with addressModeU/V).
 struct CubeSampler {
-  Sampler sampler;
+  Sampler sampler;  ///< sampler.lodDerivatives is not used: see lodDerivatives below
   bool seamless = true;
+  /// How implicit LOD takes its derivatives (see the top of this file).
+  LodDerivatives lodDerivatives = LodDerivatives::perPixel;
 };
 
 /// Where a direction lands: the face, the face coordinates (s_face, t_face) in [0, 1], and the
@@ -146,12 +152,12 @@ inline T cubeLambdaBaseLanes(const TextureCube& tex, const Sampler& s, const glm
   return T::load(r);
 }
 
-/// The implicit lambda_base of a quad (see the header comment: lane 0 with coarse derivatives
-/// for perQuad, each lane with fine derivatives for perPixel).
+/// The implicit lambda_base of a quad (see the top of this file: each lane with fine derivatives
+/// for perPixel, lane 0 with coarse derivatives for perQuad).
 template <class T>
-inline T cubeImplicitLambdaBase(const TextureCube& tex, const Sampler& s,
+inline T cubeImplicitLambdaBase(const TextureCube& tex, const Sampler& s, LodDerivatives mode,
                                 const glm::vec<3, T>& dir) {
-  if (s.lodDerivatives == LodDerivatives::perQuad) {
+  if (mode == LodDerivatives::perQuad) {
     const float l0 = cubeLambdaBase(s, tex.size(), laneOf(dir, 0), laneOf(dFdxCoarse(dir), 0),
                                     laneOf(dFdyCoarse(dir), 0));
     return T(l0);
@@ -198,8 +204,8 @@ template <class T>
   requires is_quad_lane_v<T>
 inline glm::vec<4, T> texture(const TextureCube& tex, const CubeSampler& s,
                               const glm::vec<3, T>& dir, float bias = 0.0f) {
-  const T lambda =
-      detail::biasAndClamp(s.sampler, detail::cubeImplicitLambdaBase(tex, s.sampler, dir), bias);
+  const T lambda = detail::biasAndClamp(
+      s.sampler, detail::cubeImplicitLambdaBase(tex, s.sampler, s.lodDerivatives, dir), bias);
   return detail::sampleCube(tex, s, dir, lambda);
 }
 template <class T>
@@ -243,15 +249,17 @@ inline glm::vec<4, T> textureGrad(const TextureCube& tex, const Sampler& s,
 /// textureQueryLod(samplerCube, P): x = the level accessed (see the 2D overload), y = lambda'.
 template <class T>
   requires is_quad_lane_v<T>
-inline glm::vec<2, T> textureQueryLod(const TextureCube& tex, const Sampler& s,
+inline glm::vec<2, T> textureQueryLod(const TextureCube& tex, const CubeSampler& s,
                                       const glm::vec<3, T>& dir) {
-  return detail::queryLodFromBase(s, detail::cubeImplicitLambdaBase(tex, s, dir), tex.levels());
+  return detail::queryLodFromBase(
+      s.sampler, detail::cubeImplicitLambdaBase(tex, s.sampler, s.lodDerivatives, dir),
+      tex.levels());
 }
 template <class T>
   requires is_quad_lane_v<T>
-inline glm::vec<2, T> textureQueryLod(const TextureCube& tex, const CubeSampler& s,
+inline glm::vec<2, T> textureQueryLod(const TextureCube& tex, const Sampler& s,
                                       const glm::vec<3, T>& dir) {
-  return textureQueryLod(tex, s.sampler, dir);
+  return textureQueryLod(tex, CubeSampler{s, true}, dir);
 }
 
 inline glm::ivec2 textureSize(const TextureCube& tex, int lod) {
