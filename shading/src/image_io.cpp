@@ -12,7 +12,11 @@
 namespace tessera {
 
 Texture2D Texture2D::load(const std::string& path, bool srgb, bool mipmaps) {
-  auto in = OIIO::ImageInput::open(path);
+  // Straight (unassociated) alpha, as glTF and GL texture data mean it: by default OpenImageIO
+  // would premultiply colour by alpha on read.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
   if (!in) throw std::runtime_error(path + ": cannot read image (" + OIIO::geterror() + ")");
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384) {

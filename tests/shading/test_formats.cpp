@@ -4,10 +4,8 @@
 // and OpenEXR (half and float) as rgba32f keeping values above 1 and below 0.
 //
 // PNG alpha is straight (unassociated). OpenImageIO premultiplies PNG colour by alpha on read
-// unless told not to ("oiio:UnassociatedAlpha"), and Texture2D::load does not tell it, so a
-// translucent PNG texel comes back premultiplied (c * a): DISABLED_PngAlphaStaysStraight shows it
-// and passes once image_io.cpp passes the hint, as the glTF image decoder already does. The other
-// PNG tests use opaque alpha, which both ways leave alone.
+// unless told not to ("oiio:UnassociatedAlpha"); PngAlphaStaysStraight checks that
+// Texture2D::load tells it.
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imageio.h>
@@ -106,7 +104,7 @@ TEST_F(formats, Png8BitIsRgba8) {
 }
 
 // Straight alpha: a translucent texel's colour is the file's colour, not colour * alpha.
-TEST_F(formats, DISABLED_PngAlphaStaysStraight) {
+TEST_F(formats, PngAlphaStaysStraight) {
   std::vector<uint8_t> px8 = {200, 100, 50, 128, 254, 3, 77, 0};
   const Texture2D t8 =
       Texture2D::load(write("alpha8.png", 2, 1, 4, OIIO::TypeDesc::UINT8, px8.data()), false);

@@ -140,6 +140,10 @@ TEST(Sampler, ImplicitLodFromQuadDerivatives) {
 }
 
 TEST(Sampler, SimdAndScalarPathsAgreeToTheBit) {
+  // Run twice: with the AVX2 kernels (where the CPU has them) and with SSE2 only.
+  const bool avx2 = detail::avx2Enabled();
+  for (bool useAvx2 : {true, false}) {
+  detail::setAvx2Enabled(useAvx2 && avx2);
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> c(-2.0f, 3.0f), l(-2.0f, 9.0f);
   std::vector<uint8_t> px(37 * 23 * 4);
@@ -168,12 +172,15 @@ TEST(Sampler, SimdAndScalarPathsAgreeToTheBit) {
                                 scalar::qfloat(lod));
             for (int ch = 0; ch < 4; ++ch)
               for (int k = 0; k < 4; ++k)
-                ASSERT_EQ(std::bit_cast<uint32_t>(a[ch][k]), std::bit_cast<uint32_t>(b[ch][k]));
+                ASSERT_EQ(std::bit_cast<uint32_t>(a[ch][k]), std::bit_cast<uint32_t>(b[ch][k]))
+                    << "avx2 " << useAvx2;
           }
         }
       }
     }
   }
+  }
+  detail::setAvx2Enabled(avx2);
 }
 
 TEST(Texture, BoxMipmapsAverageInLinearSpace) {

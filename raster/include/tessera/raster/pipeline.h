@@ -152,35 +152,43 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
       return;
     }
     // Pass 1: depth test and depth writes, recording which triangle owns each pixel.
+    struct Owner {
+      const TriangleSetup* t;
+      const float* varyings;
+    };
     thread_local std::vector<uint32_t> winner;
-    thread_local std::vector<uint8_t> wins;
+    thread_local std::vector<Owner> owners;
     winner.assign(size_t(kTileSize) * kTileSize, ~0u);
-    uint32_t count = 0;
-    forEachTriangle([&](const TriangleSetup& t, const float*, uint32_t k) {
+    owners.clear();
+    forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t k) {
+      owners.push_back({&t, vary + t.varyings});
       rasterizeTriangle<T>(t, area, rowsOf, [&](int32_t qx, int32_t qy, unsigned mask,
                                                 const QuadRows& rows) {
         shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy, stats);
       });
-      count = k + 1;
     });
-    if (!plan.target.color && !fsHasSideEffects<FS>()) return;  // depth only: nothing to shade
-    wins.assign(count, 0);
-    for (uint32_t w : winner)
-      if (w != ~0u) wins[w] = 1;
-    // Pass 2: shade each triangle's quads on the lanes it won.
-    forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t k) {
-      if (!wins[k]) return;
-      const float* v = vary + t.varyings;
-      rasterizeTriangle<T>(t, area, rowsOf, [&](int32_t qx, int32_t qy, unsigned mask,
-                                                const QuadRows& rows) {
-        const uint32_t* w0 = winner.data() + size_t(qy - oy) * kTileSize + size_t(qx - ox);
-        unsigned own = (w0[0] == k ? 1u : 0u) | (w0[1] == k ? 2u : 0u) |
-                       (w0[kTileSize] == k ? 4u : 0u) | (w0[kTileSize + 1] == k ? 8u : 0u);
-        if (qy + 1 > area.y1) own &= 3u;  // the row below the tile's last row is not this tile's
-        own &= mask;
-        if (own) shader.shade(t, v, qx, qy, own, rows, stats, true);
-      });
-    });
+    if (!plan.target.color) return;  // depth only: nothing to shade
+    // Pass 2: every quad of the tile, once per triangle that owns some of its pixels, on exactly
+    // those lanes. Each pixel is written once, so the order of these calls cannot matter.
+    const int32_t qx0 = area.x0 & ~1, qy0 = area.y0 & ~1;
+    for (int32_t qy = qy0; qy <= area.y1; qy += 2) {
+      const QuadRows rows = rowsOf(qy);
+      const uint32_t* w0 = winner.data() + size_t(qy - oy) * kTileSize;
+      const uint32_t* w1 = w0 + kTileSize;
+      for (int32_t qx = qx0; qx <= area.x1; qx += 2) {
+        const size_t x = size_t(qx - ox);
+        uint32_t id[4] = {w0[x], w0[x + 1], w1[x], w1[x + 1]};
+        unsigned left = (id[0] != ~0u ? 1u : 0u) | (id[1] != ~0u ? 2u : 0u) |
+                        (id[2] != ~0u ? 4u : 0u) | (id[3] != ~0u ? 8u : 0u);
+        while (left) {
+          const uint32_t k = id[__builtin_ctz(left)];
+          unsigned own = 0;
+          for (int i = 0; i < 4; ++i) own |= (id[i] == k ? 1u : 0u) << i;
+          left &= ~own;
+          shader.shade(*owners[k].t, owners[k].varyings, qx, qy, own, rows, stats, true);
+        }
+      }
+    }
   });
   DrawStats total;
   for (const DrawStats& s : tileStats) total += s;  // tile order: deterministic

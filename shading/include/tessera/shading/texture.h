@@ -63,9 +63,12 @@ class Texture2D {
   /// i must be max(1, floor(w0 / 2^i)) x max(1, floor(h0 / 2^i)).
   static Texture2D fromLevels(TexelFormat format, const std::vector<std::vector<glm::vec4>>& levels,
                               int32_t width, int32_t height);
-  /// Loads an image file through OpenImageIO (PNG, JPEG, HDR, EXR, TIFF, ...). 8-bit files become
-  /// rgba8 (or rgba8Srgb when `srgb`), 16-bit files rgba16, float files rgba32f.
-  /// Throws std::runtime_error naming the file on failure.
+  /// Loads an image file through OpenImageIO (PNG, JPEG, HDR, EXR, TIFF, ...), alpha kept straight.
+  /// 8-bit files become rgba8 (or rgba8Srgb when `srgb`), 16-bit files rgba16, float files
+  /// rgba32f. One-channel files are data (r8, r16, r32f: R, with G = B = 0, A = 1), except that an
+  /// 8-bit one with `srgb` is a grey colour image (rgba8Srgb, R = G = B); grey + alpha files are
+  /// expanded to RGBA. sRGB applies to 8-bit data only (GPUs have no 16-bit or float sRGB
+  /// formats): `srgb` is ignored for wider files. Throws std::runtime_error naming the file.
   static Texture2D load(const std::string& path, bool srgb, bool mipmaps = true);
 
   /// Replaces levels 1.. by a new chain computed from level 0.
