@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -9,6 +10,7 @@
 #include <unistd.h>
 
 #include "tessera/raster/output_merger.h"
+#include "tessera/raster/threading.h"
 
 namespace tessera {
 
@@ -43,13 +45,40 @@ ColorTarget::ColorTarget(int32_t width, int32_t height, Format format)
   data_.assign(size_t(width) * size_t(height) * bytesPerPixel(format) + kPaddingBytes, 0);
 }
 
+namespace {
+// Fills rows in parallel bands: a 1080p clear is 8 MB of stores, too much for one core to do
+// while the others wait.
+template <class Word>
+void fillParallel(Word* d, size_t n, const Word* pattern, size_t patternWords) {
+  constexpr size_t kBand = size_t(1) << 16;  // words per task
+  const size_t bands = (n + kBand - 1) / kBand;
+  parallelFor(bands, [&](size_t b) {
+    size_t begin = b * kBand, end = std::min(n, begin + kBand);
+    if (patternWords == 1) {
+      std::fill(d + begin, d + end, pattern[0]);
+    } else {
+      for (size_t i = begin; i < end; ++i) d[i] = pattern[i % patternWords];
+    }
+  });
+}
+}  // namespace
+
 void ColorTarget::clear(glm::vec4 value) {
   uint8_t px[16];
   encodePixel(format_, value, RGBA, px);
   const size_t bpp = bytesPerPixel(format_);
-  const size_t n = size_t(width_) * size_t(height_);
-  uint8_t* d = data_.data();
-  for (size_t i = 0; i < n; ++i) std::memcpy(d + i * bpp, px, bpp);
+  const size_t bytes = size_t(width_) * size_t(height_) * bpp;
+  uint64_t pattern[2];
+  if (bpp == 4) {
+    std::memcpy(&pattern[0], px, 4);
+    std::memcpy(reinterpret_cast<uint8_t*>(&pattern[0]) + 4, px, 4);
+  } else {
+    std::memcpy(pattern, px, bpp);
+    if (bpp == 8) pattern[1] = pattern[0];
+  }
+  // Every format's pixel size divides 16, so the target is a whole number of 8-byte words and the
+  // pattern repeats every one or two of them.
+  fillParallel(reinterpret_cast<uint64_t*>(data_.data()), bytes / 8, pattern, bpp == 16 ? 2 : 1);
 }
 
 glm::vec4 ColorTarget::read(int32_t x, int32_t y) const {
@@ -66,7 +95,7 @@ DepthTarget::DepthTarget(int32_t width, int32_t height) : width_(width), height_
   data_.assign(size_t(width) * size_t(height) + kPaddingBytes / sizeof(float), 1.0f);
 }
 
-void DepthTarget::clear(float depth) { std::fill(data_.begin(), data_.end(), depth); }
+void DepthTarget::clear(float depth) { fillParallel(data_.data(), data_.size(), &depth, 1); }
 
 void writeImage(const ColorTarget& target, const std::string& path) {
   namespace fs = std::filesystem;

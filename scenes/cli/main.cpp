@@ -1,13 +1,19 @@
 // tessera: the command-line renderer.
 //
-//   tessera render SCENE [options]      render a .gltf/.glb to an image
+//   tessera render SCENE [options]      render a .gltf/.glb or a scene file (.json) to an image
+//   tessera defaults [--out DIR]        render the default scene set into DIR
 //
-// Exit status: 0 success, 1 failure (a file that cannot be read or written, a bad scene),
-// 2 bad arguments. A failed run never leaves a partial output file.
+// Exit status: 0 success; 1 failure: a file that cannot be read or written, a bad scene or scene
+// file (the message names the file and the element); 2 bad arguments (an unknown option, a
+// malformed value, a camera or technique the scene cannot give). A failed run never leaves a
+// partial output file: images are written to a temporary file and renamed into place.
+// stdout carries results only (--repeat's JSON line, `defaults`' list); progress goes to stderr,
+// as a bar, only when stderr is a terminal and the work takes more than about a second.
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>

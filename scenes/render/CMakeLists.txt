@@ -1,7 +1,9 @@
-# Rendering loaded scenes: cameras, debug views, the default lit shading.
+# Rendering loaded scenes: cameras, debug views, the default lit shading, and the attributes glTF
+# says to compute when a file leaves them out (flat normals, MikkTSpace tangents).
 add_library(tessera_render STATIC
   src/camera.cpp
   src/render.cpp
+  src/tangents.cpp
 )
 add_library(tessera::render ALIAS tessera_render)
 target_include_directories(tessera_render PUBLIC

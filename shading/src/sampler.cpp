@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "sampling_common.h"
 #include "tessera/shading/color.h"
 #include "tessera/shading/sampler.h"
 
@@ -15,6 +16,9 @@ namespace tessera::detail {
 
 void bilinearPotRepeatAvx2(const uint32_t* texels, int32_t width, int32_t height, int shift,
                            __m128 sc, __m128 tc, __m128 out[4]);
+void trilinearPotRepeatAvx2(const uint32_t* texels, const int32_t offset[2], const int32_t width[2],
+                            const int32_t height[2], const int shift[2], __m128 sc, __m128 tc,
+                            float delta, __m128 out[4]);
 
 namespace {
 
@@ -25,75 +29,6 @@ bool avx2Default() {
   return __builtin_cpu_supports("avx2");
 }
 std::atomic<bool> gAvx2{avx2Default()};
-
-// --- Wrap modes on integer texel coordinates (Vulkan's table) ---------------------------------
-
-inline int32_t mirror(int32_t a) { return a >= 0 ? a : -(1 + a); }
-inline int32_t positiveMod(int32_t a, int32_t n) {
-  int32_t r = a % n;
-  return r < 0 ? r + n : r;
-}
-/// The wrapped coordinate, or -1 for "outside: use the border colour".
-inline int32_t wrap(AddressMode m, int32_t i, int32_t size) {
-  switch (m) {
-    case AddressMode::repeat: return positiveMod(i, size);
-    case AddressMode::mirroredRepeat: return (size - 1) - mirror(positiveMod(i, 2 * size) - size);
-    case AddressMode::clampToEdge: return i < 0 ? 0 : (i >= size ? size - 1 : i);
-    case AddressMode::clampToBorder: return (i < 0 || i >= size) ? -1 : i;
-    case AddressMode::mirrorClampToEdge: {
-      int32_t r = mirror(i);
-      return r >= size ? size - 1 : r;
-    }
-  }
-  return 0;
-}
-
-// float -> int32 for texel coordinates: clamped so that absurd coordinates cannot overflow
-// (they carry no sub-texel information anyway), NaN to 0.
-inline int32_t toTexelInt(float f) {
-  if (!(f == f)) return 0;
-  f = f < -1073741824.0f ? -1073741824.0f : (f > 1073741824.0f ? 1073741824.0f : f);
-  return int32_t(f);
-}
-
-struct LevelView {
-  const uint32_t* bytes;
-  const glm::vec4* floats;
-  int32_t width, height;
-  bool srgb;
-};
-
-LevelView view(const Texture2D& tex, int level) {
-  const MipLevel& m = tex.level(level);
-  LevelView v;
-  v.bytes = isByteFormat(tex.format()) ? tex.bytes() + m.offset : nullptr;
-  v.floats = isByteFormat(tex.format()) ? nullptr : tex.floats() + m.offset;
-  v.width = m.width;
-  v.height = m.height;
-  v.srgb = tex.srgb();
-  return v;
-}
-
-// UNORM8 texels are filtered as their codes 0..255 and divided by 255 once, after filtering (see
-// sampleRef): the same result as dividing first up to rounding, and nearest filtering still gives
-// exactly c / 255. sRGB texels are decoded through the table (alpha stays a code); float texels
-// are used as stored.
-inline glm::vec4 decode(const LevelView& lv, int32_t x, int32_t y) {
-  size_t i = size_t(y) * size_t(lv.width) + size_t(x);
-  if (lv.floats) return lv.floats[i];
-  uint32_t p = lv.bytes[i];
-  if (lv.srgb) {
-    return {srgb8ToLinear(uint8_t(p)), srgb8ToLinear(uint8_t(p >> 8)),
-            srgb8ToLinear(uint8_t(p >> 16)), float(p >> 24)};
-  }
-  return {float(p & 0xff), float((p >> 8) & 0xff), float((p >> 16) & 0xff), float(p >> 24)};
-}
-/// The divisor that turns a filtered value into the result, per channel.
-inline glm::vec4 divisorOf(const Texture2D& t) {
-  if (!isByteFormat(t.format())) return glm::vec4(1.0f);
-  if (t.srgb()) return glm::vec4(1.0f, 1.0f, 1.0f, 255.0f);
-  return glm::vec4(255.0f);
-}
 
 // --- The reference: one lane, one level ---------------------------------------------------------
 
@@ -128,37 +63,8 @@ glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, const glm::vec4&
   return r;
 }
 
-// Level selection for one lambda: the levels to read and the weight of the second.
-struct LevelChoice {
-  Filter filter;
-  int hi, lo;    // level floor(d) and the next one (equal when only one is read)
-  float delta;   // weight of `lo`
-};
-
-LevelChoice chooseLevels(const Texture2D& tex, const Sampler& s, float lambda) {
-  LevelChoice c;
-  c.filter = lambda <= 0.0f ? s.magFilter : s.minFilter;
-  const int q = tex.levels() - 1;
-  c.hi = c.lo = 0;
-  c.delta = 0.0f;
-  if (s.mipmapMode == MipmapMode::none || q == 0) return c;
-  float d = lambda > 0.0f ? lambda : 0.0f;  // NaN -> 0
-  d = d < float(q) ? d : float(q);
-  // d is in [0, q], so truncation is floor.
-  const int fl = int(d);
-  if (s.mipmapMode == MipmapMode::nearest) {
-    // The spec's preferred rounding, ceil(d + 0.5) - 1: level fl unless fract(d) > 0.5.
-    c.hi = c.lo = (d - float(fl) > 0.5f) ? fl + 1 : fl;
-  } else {
-    c.hi = fl;
-    c.lo = fl + 1 > q ? q : fl + 1;
-    c.delta = d - float(fl);
-  }
-  return c;
-}
-
 glm::vec4 sampleRef(const Texture2D& tex, const Sampler& s, float u, float v, float lambda) {
-  LevelChoice c = chooseLevels(tex, s, lambda);
+  LevelChoice c = chooseLevels(tex.levels(), s, lambda);
   const glm::vec4 div = divisorOf(tex);
   const glm::vec4 border(s.borderColor.x * div.x, s.borderColor.y * div.y, s.borderColor.z * div.z,
                          s.borderColor.w * div.w);
@@ -279,8 +185,19 @@ glm::vec<4, simd::qfloat> sample2D(const Texture2D& tex, const Sampler& s, simd:
   const bool noBorder = s.addressModeU != AddressMode::clampToBorder &&
                         s.addressModeV != AddressMode::clampToBorder;
   if (!uniform || !fastFormat || !noBorder) return perLane(tex, s, u, v, lambda);
-  LevelChoice c = chooseLevels(tex, s, l0);
+  LevelChoice c = chooseLevels(tex.levels(), s, l0);
   if (c.filter != Filter::linear) return perLane(tex, s, u, v, lambda);
+  if (c.lo != c.hi && tex.isPowerOfTwo() && s.addressModeU == AddressMode::repeat &&
+      s.addressModeV == AddressMode::repeat && gAvx2.load(std::memory_order_relaxed)) {
+    const MipLevel& h = tex.level(c.hi);
+    const MipLevel& l = tex.level(c.lo);
+    const int32_t offset[2] = {int32_t(h.offset), int32_t(l.offset)};
+    const int32_t width[2] = {h.width, l.width}, height[2] = {h.height, l.height};
+    const int shift[2] = {__builtin_ctz(uint32_t(h.width)), __builtin_ctz(uint32_t(l.width))};
+    __m128 o[4];
+    trilinearPotRepeatAvx2(tex.bytes(), offset, width, height, shift, u.v, v.v, c.delta, o);
+    return {simd::qfloat(o[0]), simd::qfloat(o[1]), simd::qfloat(o[2]), simd::qfloat(o[3])};
+  }
   glm::vec<4, simd::qfloat> r = bilinearBytesSse(view(tex, c.hi), s, u, v);
   if (c.lo != c.hi) {
     glm::vec<4, simd::qfloat> lo = bilinearBytesSse(view(tex, c.lo), s, u, v);

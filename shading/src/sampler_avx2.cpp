@@ -49,3 +49,58 @@ void bilinearPotRepeatAvx2(const uint32_t* texels, int32_t width, int32_t height
 }
 
 }  // namespace tessera::detail
+
+namespace tessera::detail {
+
+// Trilinear filtering of four lanes between two power-of-two levels with repeat wrapping, both
+// levels in one pass: the low 128 bits of every 256-bit value hold level `hi` (the larger), the
+// high 128 bits level `lo`. Per lane and channel this is the reference's
+//   r_hi = (w00 c00 + w10 c10) + (w01 c01 + w11 c11)   (likewise r_lo)
+//   r = ((1 - delta) r_hi + delta r_lo) / 255.
+void trilinearPotRepeatAvx2(const uint32_t* texels, const int32_t offset[2], const int32_t width[2],
+                            const int32_t height[2], const int shift[2], __m128 sc, __m128 tc,
+                            float delta, __m128 out[4]) {
+  const __m256 s8 = _mm256_set_m128(sc, sc), t8 = _mm256_set_m128(tc, tc);
+  const __m256 w8 = _mm256_set_m128(_mm_set1_ps(float(width[1])), _mm_set1_ps(float(width[0])));
+  const __m256 h8 = _mm256_set_m128(_mm_set1_ps(float(height[1])), _mm_set1_ps(float(height[0])));
+  const __m256 half = _mm256_set1_ps(0.5f), one = _mm256_set1_ps(1.0f);
+  const __m256 up = _mm256_sub_ps(_mm256_mul_ps(s8, w8), half);
+  const __m256 vp = _mm256_sub_ps(_mm256_mul_ps(t8, h8), half);
+  const __m256 fu = _mm256_floor_ps(up), fv = _mm256_floor_ps(vp);
+  const __m256 a = _mm256_sub_ps(up, fu), b = _mm256_sub_ps(vp, fv);
+  const __m256 ia = _mm256_sub_ps(one, a), ib = _mm256_sub_ps(one, b);
+  const __m256 w00 = _mm256_mul_ps(ia, ib), w10 = _mm256_mul_ps(a, ib);
+  const __m256 w01 = _mm256_mul_ps(ia, b), w11 = _mm256_mul_ps(a, b);
+  const __m256 lim = _mm256_set1_ps(1073741824.0f), nlim = _mm256_set1_ps(-1073741824.0f);
+  const __m256i i0 = _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(fu, nlim), lim));
+  const __m256i j0 = _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(fv, nlim), lim));
+  const __m256i mx = _mm256_set_m128i(_mm_set1_epi32(width[1] - 1), _mm_set1_epi32(width[0] - 1));
+  const __m256i my = _mm256_set_m128i(_mm_set1_epi32(height[1] - 1), _mm_set1_epi32(height[0] - 1));
+  const __m256i sh = _mm256_set_m128i(_mm_set1_epi32(shift[1]), _mm_set1_epi32(shift[0]));
+  const __m256i base = _mm256_set_m128i(_mm_set1_epi32(offset[1]), _mm_set1_epi32(offset[0]));
+  const __m256i one_i = _mm256_set1_epi32(1);
+  const __m256i x0 = _mm256_and_si256(i0, mx), x1 = _mm256_and_si256(_mm256_add_epi32(i0, one_i), mx);
+  const __m256i r0 = _mm256_add_epi32(base, _mm256_sllv_epi32(_mm256_and_si256(j0, my), sh));
+  const __m256i r1 = _mm256_add_epi32(
+      base, _mm256_sllv_epi32(_mm256_and_si256(_mm256_add_epi32(j0, one_i), my), sh));
+  const int* t = reinterpret_cast<const int*>(texels);
+  const __m256i c00 = _mm256_i32gather_epi32(t, _mm256_add_epi32(r0, x0), 4);
+  const __m256i c10 = _mm256_i32gather_epi32(t, _mm256_add_epi32(r0, x1), 4);
+  const __m256i c01 = _mm256_i32gather_epi32(t, _mm256_add_epi32(r1, x0), 4);
+  const __m256i c11 = _mm256_i32gather_epi32(t, _mm256_add_epi32(r1, x1), 4);
+  const __m256i low = _mm256_set1_epi32(0xff);
+  const __m128 wd = _mm_set1_ps(delta), wh = _mm_set1_ps(1.0f - delta), div = _mm_set1_ps(255.0f);
+  for (int ch = 0; ch < 4; ++ch) {
+    const __m128i s = _mm_cvtsi32_si128(8 * ch);
+    auto code = [&](__m256i v) {
+      return _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srl_epi32(v, s), low));
+    };
+    const __m256 top = _mm256_add_ps(_mm256_mul_ps(w00, code(c00)), _mm256_mul_ps(w10, code(c10)));
+    const __m256 bot = _mm256_add_ps(_mm256_mul_ps(w01, code(c01)), _mm256_mul_ps(w11, code(c11)));
+    const __m256 r = _mm256_add_ps(top, bot);
+    const __m128 hi = _mm256_castps256_ps128(r), lo = _mm256_extractf128_ps(r, 1);
+    out[ch] = _mm_div_ps(_mm_add_ps(_mm_mul_ps(wh, hi), _mm_mul_ps(wd, lo)), div);
+  }
+}
+
+}  // namespace tessera::detail

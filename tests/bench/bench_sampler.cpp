@@ -50,6 +50,27 @@ void run(benchmark::State& state, const Sampler& s) {
   state.counters["lookups/s"] = benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
 }
 
+void BM_LodOnly(benchmark::State& state) {
+  Texture2D tex = checker();
+  auto q = quads<simd::qfloat>(4096);
+  Sampler s;
+  size_t i = 0;
+  for (auto _ : state) {
+    auto c = textureQueryLod(tex, s, q[i++ & 4095]);
+    benchmark::DoNotOptimize(c);
+  }
+}
+void BM_TrilinearExplicitLod(benchmark::State& state) {
+  Texture2D tex = checker();
+  auto q = quads<simd::qfloat>(4096);
+  Sampler s;
+  size_t i = 0;
+  for (auto _ : state) {
+    auto c = textureLod(tex, s, q[i & 4095], simd::qfloat(float(i & 7) * 0.37f));
+    ++i;
+    benchmark::DoNotOptimize(c);
+  }
+}
 void BM_Bilinear(benchmark::State& st) {
   Sampler s;
   s.mipmapMode = MipmapMode::none;
@@ -65,6 +86,8 @@ void BM_TrilinearPerPixelLod(benchmark::State& st) {
 
 }  // namespace
 
+BENCHMARK(BM_LodOnly);
+BENCHMARK(BM_TrilinearExplicitLod);
 BENCHMARK(BM_Bilinear);
 BENCHMARK(BM_Trilinear);
 BENCHMARK(BM_TrilinearScalarLanes);

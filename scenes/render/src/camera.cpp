@@ -73,7 +73,7 @@ ResolvedCamera resolveCamera(const Scene& scene, const CameraChoice& choice, flo
   float fovy = float(double(choice.fovDegrees.value_or(defaultFov)) * M_PI / 180.0);
 
   if (choice.index >= 0 && size_t(choice.index) >= scene.cameraInstances.size()) {
-    throw std::invalid_argument("--camera " + std::to_string(choice.index) + ": the scene has " +
+    throw SettingsError("--camera " + std::to_string(choice.index) + ": the scene has " +
                                 std::to_string(scene.cameraInstances.size()) + " camera(s)");
   }
   const bool useGltf = !choice.eye && !scene.cameraInstances.empty();

@@ -1,9 +1,12 @@
 #include "tessera/scenes/render.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <stdexcept>
 
+#include "tessera/scenes/tangents.h"
 #include "tessera/shading/exactmath.h"
 #include "tessera/shading/glsl.h"
 
@@ -109,34 +112,72 @@ int textureCoordSet(const TextureRef& t) {
   return set == 1 ? 1 : 0;
 }
 
+const std::vector<std::string>& techniqueNames() {
+  static const std::vector<std::string> names = {"lit"};
+  return names;
+}
+
 namespace {
 
-// --- Shaders ---------------------------------------------------------------------------------------
+// --- Per-draw constants: what a shader would have as uniforms ------------------------------------
+
+/// A texture as a material binds it: the texture (null: none), its sampler, and which coordinates
+/// it reads (TEXCOORD set and KHR_texture_transform).
+struct Binding {
+  const Texture2D* texture = nullptr;
+  tessera::Sampler sampler;
+  glm::mat3 uvTransform{1.0f};
+  int set = 0;
+};
 
 struct DrawData {
-  const Primitive* prim;
-  glm::mat4 mvp, model;
-  glm::mat3 normalMatrix;
-  glm::mat3 baseUv;  // base colour texture transform
-  int baseSet;
-  const Texture2D* base = nullptr;
-  tessera::Sampler baseSampler;
-  const Texture2D* emissive = nullptr;
-  tessera::Sampler emissiveSampler;
-  glm::mat3 emissiveUv;
-  int emissiveSet = 0;
-  glm::vec4 baseFactor;
-  glm::vec3 emissiveFactor;
-  const Material* material;
+  const Primitive* prim = nullptr;  // the file's, or one with computed normals / tangents
+  glm::mat4 mvp{1.0f};
+  glm::mat3 model{1.0f};         // moves directions on the surface (tangents)
+  glm::mat3 normalMatrix{1.0f};  // inverse transpose of `model`: moves normals
+  Binding base, normal, emissive;
+  glm::vec4 baseFactor{1.0f};
+  glm::vec3 emissiveFactor{0.0f};
+  float normalScale = 1.0f;
+  AlphaMode alphaMode = AlphaMode::opaque;
+  float alphaCutoff = 0.5f;
+};
+
+/// The lit technique's light: a direction towards it (world space, unit) and the ambient term.
+struct Lighting {
+  glm::vec3 toLight{0.0f, 0.0f, 1.0f};
+  float ambient = 0.15f;
 };
 
 inline glm::vec2 uvOf(const Primitive& p, int set, uint32_t i) {
   const auto& t = p.texcoords[set];
   return i < t.size() ? t[i] : glm::vec2(0.0f);
 }
+inline glm::vec2 uvOf(const Primitive& p, const Binding& b, uint32_t i) {
+  return glm::vec2(b.uvTransform * glm::vec3(uvOf(p, b.set, i), 1.0f));
+}
 inline glm::vec4 colorOf(const Primitive& p, uint32_t i) {
   return i < p.colors.size() ? p.colors[i] : glm::vec4(1.0f);
 }
+inline glm::vec3 normalOf(const DrawData& d, uint32_t i) {
+  return i < d.prim->normals.size() ? d.normalMatrix * d.prim->normals[i] : glm::vec3(0.0f);
+}
+
+template <class T>
+glm::vec<3, T> splat(glm::vec3 v) {
+  return {T(v.x), T(v.y), T(v.z)};
+}
+template <class T>
+glm::vec<4, T> splat(glm::vec4 v) {
+  return {T(v.x), T(v.y), T(v.z), T(v.w)};
+}
+/// normalize() that maps a zero vector (a missing or degenerate normal) to zero instead of NaN.
+template <class T>
+glm::vec<3, T> safeNormalize(const glm::vec<3, T>& v) {
+  return v * inversesqrt(max(dot(v, v), T(1e-30f)));
+}
+
+// --- Views ------------------------------------------------------------------------------------------
 
 template <class T>
 struct BaseVaryings {
@@ -145,10 +186,9 @@ struct BaseVaryings {
 };
 struct BaseVS {
   const DrawData* d;
-  BaseVaryings<float> operator()(uint32_t i, glm::vec4& pos) const {
-    pos = d->mvp * glm::vec4(d->prim->positions[i], 1.0f);
-    glm::vec3 uv = d->baseUv * glm::vec3(uvOf(*d->prim, d->baseSet, i), 1.0f);
-    return {glm::vec2(uv), colorOf(*d->prim, i)};
+  BaseVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
+    gl_Position = d->mvp * glm::vec4(d->prim->positions[i], 1.0f);
+    return {uvOf(*d->prim, d->base, i), colorOf(*d->prim, i)};
   }
 };
 struct BaseColorFS {
@@ -156,18 +196,18 @@ struct BaseColorFS {
   template <class T>
   void operator()(const BaseVaryings<T>& in, Fragment<T>& frag) const {
     glm::vec<4, T> c(T(d->baseFactor.x), T(d->baseFactor.y), T(d->baseFactor.z), T(1.0f));
-    if (d->base) c = c * texture(*d->base, d->baseSampler, in.uv);
+    if (d->base.texture) c = c * texture(*d->base.texture, d->base.sampler, in.uv);
     c = c * in.color;
     frag.color = glm::vec<4, T>(c.x, c.y, c.z, T(1.0f));
   }
 };
 struct LodFS {
   const DrawData* d;
-  const Texture2D* fallback;
+  const Texture2D* fallback;  // 256x256, full chain, LINEAR_MIPMAP_LINEAR
   template <class T>
   void operator()(const BaseVaryings<T>& in, Fragment<T>& frag) const {
-    const Texture2D& t = d->base ? *d->base : *fallback;
-    tessera::Sampler s = d->base ? d->baseSampler : tessera::Sampler{};
+    const Texture2D& t = d->base.texture ? *d->base.texture : *fallback;
+    const tessera::Sampler s = d->base.texture ? d->base.sampler : tessera::Sampler{};
     T l = textureQueryLod(t, s, in.uv).x * T(1.0f / 8.0f);
     frag.color = glm::vec<4, T>(l, l, l, T(1.0f));
   }
@@ -179,8 +219,8 @@ struct UvVaryings {
 };
 struct UvVS {
   const DrawData* d;
-  UvVaryings<float> operator()(uint32_t i, glm::vec4& pos) const {
-    pos = d->mvp * glm::vec4(d->prim->positions[i], 1.0f);
+  UvVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
+    gl_Position = d->mvp * glm::vec4(d->prim->positions[i], 1.0f);
     return {uvOf(*d->prim, 0, i)};
   }
 };
@@ -197,19 +237,16 @@ struct NormalVaryings {
 };
 struct NormalVS {
   const DrawData* d;
-  NormalVaryings<float> operator()(uint32_t i, glm::vec4& pos) const {
-    pos = d->mvp * glm::vec4(d->prim->positions[i], 1.0f);
-    glm::vec3 n = i < d->prim->normals.size() ? d->normalMatrix * d->prim->normals[i] : glm::vec3(0.0f);
-    return {n};
+  NormalVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
+    gl_Position = d->mvp * glm::vec4(d->prim->positions[i], 1.0f);
+    return {normalOf(*d, i)};
   }
 };
 struct NormalFS {
   template <class T>
   void operator()(const NormalVaryings<T>& in, Fragment<T>& frag) const {
-    T len2 = dot(in.n, in.n);
-    // A missing normal (zero vector) shows as mid grey rather than NaN.
-    T inv = select(len2 > T(0.0f), inversesqrt(len2), T(0.0f));
-    glm::vec<3, T> n = in.n * inv * T(0.5f) + glm::vec<3, T>(T(0.5f));
+    // A zero normal (a triangle with no area) shows as mid grey rather than NaN.
+    glm::vec<3, T> n = safeNormalize(in.n) * T(0.5f) + glm::vec<3, T>(T(0.5f));
     frag.color = glm::vec<4, T>(n, T(1.0f));
   }
 };
@@ -220,8 +257,8 @@ struct NoVaryings {
 };
 struct PositionVS {
   const DrawData* d;
-  NoVaryings<float> operator()(uint32_t i, glm::vec4& pos) const {
-    pos = d->mvp * glm::vec4(d->prim->positions[i], 1.0f);
+  NoVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
+    gl_Position = d->mvp * glm::vec4(d->prim->positions[i], 1.0f);
     return {0.0f};
   }
 };
@@ -240,6 +277,7 @@ struct PrimitiveFS {
                                 T(float((id >> 16) & 0xff) / 255.0f), T(1.0f));
   }
 };
+/// Adds 1 per covered fragment (additive blending, no depth test): the overdraw view.
 struct CountFS {
   template <class T>
   void operator()(const NoVaryings<T>&, Fragment<T>& frag) const {
@@ -247,56 +285,118 @@ struct CountFS {
   }
 };
 
+// --- The "lit" technique -------------------------------------------------------------------------
+//
+// Lambert's cosine law under one directional light plus a constant ambient term, emissive added on
+// top: the plainest shading that shows geometry, textures and normal maps. Normal mapping is glTF's
+// (glTF 2.0, 3.9.3 and the TANGENT attribute's definition): the tangent-space normal
+// n_ts = texture(normalTexture).rgb * 2 - 1 with x and y scaled by normalTexture.scale, in the
+// frame (tangent, bitangent = cross(normal, tangent) * tangent.w, normal), +Y green.
+
 template <class T>
 struct LitVaryings {
-  glm::vec<3, T> worldPos;
-  glm::vec<3, T> n;
-  glm::vec<2, T> uv;
-  glm::vec<2, T> emissiveUv;
+  glm::vec<3, T> normal, tangent, bitangent;  // world space, interpolated (not unit)
+  glm::vec<2, T> baseUv, normalUv, emissiveUv;
   glm::vec<4, T> color;
 };
 struct LitVS {
   const DrawData* d;
-  LitVaryings<float> operator()(uint32_t i, glm::vec4& pos) const {
-    glm::vec4 p(d->prim->positions[i], 1.0f);
-    pos = d->mvp * p;
-    glm::vec3 n = i < d->prim->normals.size() ? d->normalMatrix * d->prim->normals[i] : glm::vec3(0.0f);
-    glm::vec3 uv = d->baseUv * glm::vec3(uvOf(*d->prim, d->baseSet, i), 1.0f);
-    glm::vec3 euv = d->emissiveUv * glm::vec3(uvOf(*d->prim, d->emissiveSet, i), 1.0f);
-    return {glm::vec3(d->model * p), n, glm::vec2(uv), glm::vec2(euv), colorOf(*d->prim, i)};
+  LitVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
+    const Primitive& p = *d->prim;
+    gl_Position = d->mvp * glm::vec4(p.positions[i], 1.0f);
+    LitVaryings<float> out{};
+    out.normal = normalOf(*d, i);
+    if (i < p.tangents.size() && i < p.normals.size()) {
+      // Tangent and bitangent are directions along the surface, so the model matrix moves them
+      // (normals take its inverse transpose). The bitangent is formed in object space, where the
+      // file defines it; formed in world space it would flip under a mirroring node transform.
+      const glm::vec3 t(p.tangents[i]);
+      out.tangent = d->model * t;
+      out.bitangent = d->model * (glm::cross(p.normals[i], t) * p.tangents[i].w);
+    }
+    out.baseUv = uvOf(p, d->base, i);
+    out.normalUv = uvOf(p, d->normal, i);
+    out.emissiveUv = uvOf(p, d->emissive, i);
+    out.color = colorOf(p, i);
+    return out;
   }
 };
-/// The default technique: Lambert under a headlight plus a little ambient, emissive on top.
-/// Alpha-masked materials discard below the cutoff.
+template <bool kAlphaMask>
 struct LitFS {
   const DrawData* d;
-  glm::vec3 eye;
-  static constexpr bool discards = true;
+  Lighting light;
+  static constexpr bool discards = kAlphaMask;  // alphaMode MASK discards below the cutoff
   template <class T>
   void operator()(const LitVaryings<T>& in, Fragment<T>& frag) const {
-    glm::vec<4, T> base(T(d->baseFactor.x), T(d->baseFactor.y), T(d->baseFactor.z),
-                        T(d->baseFactor.w));
-    if (d->base) base = base * texture(*d->base, d->baseSampler, in.uv);
+    using vec3 = glm::vec<3, T>;
+    using vec4 = glm::vec<4, T>;
+    vec4 base = splat<T>(d->baseFactor);
+    if (d->base.texture) base = base * texture(*d->base.texture, d->base.sampler, in.baseUv);
     base = base * in.color;
-    if (d->material && d->material->alphaMode == AlphaMode::mask) {
-      frag.discard(base.w < T(d->material->alphaCutoff));
+    if constexpr (kAlphaMask) frag.discard(base.w < T(d->alphaCutoff));
+
+    // Back faces (of double-sided materials) see the reversed normal and tangent frame.
+    const T facing = T(frag.gl_FrontFacing ? 1.0f : -1.0f);
+    vec3 n = safeNormalize(in.normal) * facing;
+    if (d->normal.texture) {
+      vec3 m = vec3(texture(*d->normal.texture, d->normal.sampler, in.normalUv)) * T(2.0f) - T(1.0f);
+      m = vec3(m.x * T(d->normalScale), m.y * T(d->normalScale), m.z);
+      vec3 t = safeNormalize(in.tangent) * facing;
+      vec3 b = safeNormalize(in.bitangent) * facing;
+      n = safeNormalize(t * m.x + b * m.y + n * m.z);
     }
-    glm::vec<3, T> toEye = glm::vec<3, T>(T(eye.x), T(eye.y), T(eye.z)) - in.worldPos;
-    glm::vec<3, T> l = toEye * inversesqrt(max(dot(toEye, toEye), T(1e-20f)));
-    T len2 = dot(in.n, in.n);
-    glm::vec<3, T> n = in.n * inversesqrt(max(len2, T(1e-20f)));
-    // Two-sided lighting for double-sided materials (the back face sees the flipped normal).
-    T ndl = abs(dot(n, l));
-    ndl = select(len2 > T(0.0f), ndl, T(1.0f));
-    T light = T(0.15f) + T(0.85f) * ndl;
-    glm::vec<3, T> c = glm::vec<3, T>(base) * light;
-    glm::vec<3, T> e(T(d->emissiveFactor.x), T(d->emissiveFactor.y), T(d->emissiveFactor.z));
-    if (d->emissive) e = e * glm::vec<3, T>(texture(*d->emissive, d->emissiveSampler, in.emissiveUv));
-    c = c + e;
-    T alpha = d->material && d->material->alphaMode == AlphaMode::blend ? base.w : T(1.0f);
-    frag.color = glm::vec<4, T>(c, alpha);
+    T diffuse = max(dot(n, splat<T>(light.toLight)), T(0.0f));
+    vec3 c = vec3(base) * (T(light.ambient) + T(1.0f - light.ambient) * diffuse);
+    vec3 e = splat<T>(d->emissiveFactor);
+    if (d->emissive.texture)
+      e = e * vec3(texture(*d->emissive.texture, d->emissive.sampler, in.emissiveUv));
+    const T alpha = d->alphaMode == AlphaMode::blend ? base.w : T(1.0f);
+    frag.color = vec4(c + e, alpha);
   }
 };
+
+std::vector<float> parseNumbers(const std::string& key, const std::string& value, size_t n) {
+  std::vector<float> r;
+  size_t pos = 0;
+  while (pos <= value.size()) {
+    size_t comma = value.find(',', pos);
+    if (comma == std::string::npos) comma = value.size();
+    const std::string item = value.substr(pos, comma - pos);
+    char* end = nullptr;
+    const float f = std::strtof(item.c_str(), &end);
+    if (item.empty() || *end || !std::isfinite(f))
+      throw SettingsError("--param " + key + ": '" + item + "' is not a number");
+    r.push_back(f);
+    pos = comma + 1;
+  }
+  if (r.size() != n)
+    throw SettingsError("--param " + key + ": expected " + std::to_string(n) +
+                                (n == 1 ? " number" : " comma-separated numbers"));
+  return r;
+}
+
+Lighting litParameters(const std::map<std::string, std::string>& params, const glm::mat4& view) {
+  Lighting l;
+  glm::vec3 toLight(-0.4f, 0.6f, 0.7f);  // view space
+  for (const auto& [key, value] : params) {
+    if (key == "light") {
+      const std::vector<float> v = parseNumbers(key, value, 3);
+      toLight = glm::vec3(v[0], v[1], v[2]);
+      if (toLight == glm::vec3(0.0f))
+        throw SettingsError("--param light: the direction must not be zero");
+    } else if (key == "ambient") {
+      l.ambient = parseNumbers(key, value, 1)[0];
+      if (!(l.ambient >= 0.0f && l.ambient <= 1.0f))
+        throw SettingsError("--param ambient: must be between 0 and 1");
+    } else {
+      throw SettingsError("--param " + key +
+                                  ": the lit technique has no such parameter (light, ambient)");
+    }
+  }
+  // The view matrix is a rotation and a translation: its transpose takes view directions to world.
+  l.toLight = glm::normalize(glm::transpose(glm::mat3(view)) * toLight);
+  return l;
+}
 
 }  // namespace
 
@@ -304,8 +404,11 @@ struct SceneRenderer::Impl {
   const Scene& scene;
   RenderSettings settings;
   ResolvedCamera camera;
+  Lighting lighting;
   std::map<std::pair<int, bool>, Texture2D> textures;
   Texture2D lodFallback;  // the lod view's stand-in: 256x256 with a full chain
+  // Primitives with computed attributes, by (mesh, primitive): flat normals, tangents.
+  std::map<std::pair<int, int>, std::unique_ptr<Primitive>> derived;
   std::vector<DrawData> draws;
   std::vector<PipelineState> states;
   std::vector<size_t> order;  // draw order: opaque and mask first, then blend (stable)
@@ -314,25 +417,62 @@ struct SceneRenderer::Impl {
   const Texture2D* texture(const TextureRef& ref, bool srgb) {
     if (!ref.valid()) return nullptr;
     if (size_t(ref.image) >= scene.images.size())
-      throw std::runtime_error(scene.path + ": texture refers to missing image " + std::to_string(ref.image));
+      throw std::runtime_error(scene.path + ": image " + std::to_string(ref.image) +
+                               ": a texture refers to it, but the file has no such image");
     const Image& im = scene.images[size_t(ref.image)];
     if (im.width <= 0 || im.data.empty()) return nullptr;  // loaded without images
     srgb = srgb && !settings.linear;
     auto key = std::make_pair(ref.image, srgb);
     auto it = textures.find(key);
-    if (it == textures.end()) it = textures.emplace(key, toTexture(im, srgb)).first;
+    if (it == textures.end()) {
+      try {
+        it = textures.emplace(key, toTexture(im, srgb)).first;
+      } catch (const std::exception& e) {
+        throw std::runtime_error(scene.path + ": image " + std::to_string(ref.image) +
+                                 ": cannot be used as a texture (" + e.what() + ")");
+      }
+    }
     return &it->second;
+  }
+
+  Binding binding(const TextureRef& ref, bool srgb) {
+    Binding b;
+    b.texture = texture(ref, srgb);
+    b.sampler = toSampler(ref.sampler);
+    b.uvTransform = textureTransformMatrix(ref);
+    b.set = textureCoordSet(ref);
+    return b;
+  }
+
+  /// The primitive a draw uses: the file's, or a copy with what glTF says to compute when the file
+  /// leaves it out (flat normals without NORMAL; MikkTSpace tangents for a normal map without
+  /// TANGENT). `tangentSet` < 0: no tangents needed.
+  const Primitive* prepare(const DrawItem& item, bool needNormals, int tangentSet) {
+    const Primitive& p = scene.meshes[size_t(item.mesh)].primitives[size_t(item.primitive)];
+    const bool flat = needNormals && p.normals.empty() && !p.positions.empty();
+    const bool tangents = tangentSet >= 0 && p.tangents.empty() &&
+                          p.texcoords[tangentSet].size() == p.positions.size() &&
+                          !p.positions.empty();
+    if (!flat && !tangents) return &p;
+    auto key = std::make_pair(item.mesh, item.primitive);
+    auto it = derived.find(key);
+    if (it != derived.end()) return it->second.get();
+    auto q = std::make_unique<Primitive>(flat ? withFlatNormals(p) : p);
+    if (tangents) *q = withGeneratedTangents(*q, tangentSet);
+    return derived.emplace(key, std::move(q)).first->second.get();
   }
 };
 
 SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
-    : impl_(new Impl{scene, settings, {}, {}, {}, {}, {}, {}, 0}) {
+    : impl_(new Impl{scene, settings, {}, {}, {}, {}, {}, {}, {}, {}, 0}) {
   Impl& m = *impl_;
-  if (settings.view == View::shaded && settings.technique != "lit") {
-    throw std::invalid_argument("unknown technique '" + settings.technique + "' (available: lit)");
+  const bool shaded = settings.view == View::shaded;
+  if (shaded && settings.technique != "lit") {
+    throw SettingsError("unknown technique '" + settings.technique + "' (available: lit)");
   }
   const float aspect = float(settings.width) / float(settings.height);
   m.camera = resolveCamera(scene, settings.camera, aspect, settings.convention);
+  if (shaded) m.lighting = litParameters(settings.params, m.camera.view);
   const glm::mat4 viewProj = m.camera.projection * m.camera.view;
   {
     std::vector<uint8_t> grey(256 * 256 * 4, 128);
@@ -341,23 +481,29 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
   static const Material defaultMaterial;
   for (const DrawItem& item : scene.draws) {
     const Primitive& prim = scene.meshes[size_t(item.mesh)].primitives[size_t(item.primitive)];
-    const Material* mat = prim.material >= 0 ? &scene.materials[size_t(prim.material)] : &defaultMaterial;
+    const Material* mat =
+        prim.material >= 0 ? &scene.materials[size_t(prim.material)] : &defaultMaterial;
     DrawData d;
-    d.prim = &prim;
-    d.model = item.world;
     d.mvp = viewProj * item.world;
-    d.normalMatrix = glm::transpose(glm::inverse(glm::mat3(item.world)));
-    d.material = mat;
+    d.model = glm::mat3(item.world);
+    d.normalMatrix = glm::transpose(glm::inverse(d.model));
     d.baseFactor = mat->baseColorFactor;
-    d.base = m.texture(mat->baseColorTexture, true);
-    d.baseSampler = toSampler(mat->baseColorTexture.sampler);
-    d.baseUv = textureTransformMatrix(mat->baseColorTexture);
-    d.baseSet = textureCoordSet(mat->baseColorTexture);
-    d.emissiveFactor = mat->emissiveFactor * mat->emissiveStrength;
-    d.emissive = m.texture(mat->emissiveTexture, true);
-    d.emissiveSampler = toSampler(mat->emissiveTexture.sampler);
-    d.emissiveUv = textureTransformMatrix(mat->emissiveTexture);
-    d.emissiveSet = textureCoordSet(mat->emissiveTexture);
+    d.alphaMode = mat->alphaMode;
+    d.alphaCutoff = mat->alphaCutoff;
+    d.base = m.binding(mat->baseColorTexture, true);
+    if (shaded) {
+      d.normal = m.binding(mat->normalTexture, false);
+      d.normalScale = mat->normalTexture.scale;
+      d.emissive = m.binding(mat->emissiveTexture, true);
+      d.emissiveFactor = mat->emissiveFactor * mat->emissiveStrength;
+    }
+    const bool needNormals = shaded || settings.view == View::normal;
+    const int tangentSet = d.normal.texture ? d.normal.set : -1;
+    d.prim = m.prepare(item, needNormals, tangentSet);
+    // A normal map needs a tangent frame: without one (no texture coordinates to make it from),
+    // the draw is shaded with its vertex normals.
+    if (d.normal.texture && d.prim->tangents.size() != d.prim->positions.size())
+      d.normal.texture = nullptr;
     m.draws.push_back(d);
 
     PipelineState st;
@@ -371,7 +517,7 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
       st.blend.srcColorFactor = st.blend.dstColorFactor = BlendFactor::one;
       st.blend.srcAlphaFactor = BlendFactor::one;
       st.blend.dstAlphaFactor = BlendFactor::zero;
-    } else if (settings.view == View::shaded && mat->alphaMode == AlphaMode::blend) {
+    } else if (shaded && mat->alphaMode == AlphaMode::blend) {
       st.depth.writeEnable = false;
       st.blend.enable = true;
       st.blend.srcColorFactor = BlendFactor::srcAlpha;
@@ -384,7 +530,7 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
   }
   for (size_t pass = 0; pass < 2; ++pass)
     for (size_t i = 0; i < m.draws.size(); ++i) {
-      bool blend = settings.view == View::shaded && m.draws[i].material->alphaMode == AlphaMode::blend;
+      const bool blend = shaded && m.draws[i].alphaMode == AlphaMode::blend;
       if (blend == (pass == 1)) m.order.push_back(i);
     }
 }
@@ -403,7 +549,8 @@ Format SceneRenderer::targetFormat() const {
 const ResolvedCamera& SceneRenderer::camera() const { return impl_->camera; }
 uint64_t SceneRenderer::triangleCount() const { return impl_->triangles; }
 
-DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth) const {
+DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
+                                const Progress& progress) const {
   const Impl& m = *impl_;
   const View view = m.settings.view;
   color.clear(view == View::shaded ? glm::vec4(0.05f, 0.05f, 0.06f, 1.0f) : glm::vec4(0, 0, 0, 1));
@@ -411,6 +558,7 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth) const {
   depth.clear(1.0f);
   Framebuffer fb{&color, &depth};
   DrawStats total;
+  size_t done = 0;
   for (size_t i : m.order) {
     const DrawData& d = m.draws[i];
     DrawCall call;
@@ -428,9 +576,16 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth) const {
       case View::depth: s = draw(call, fb, PositionVS{&d}, DepthFS{}); break;
       case View::primitive: s = draw(call, fb, PositionVS{&d}, PrimitiveFS{}); break;
       case View::overdraw: s = draw(call, fb, PositionVS{&d}, CountFS{}); break;
-      case View::shaded: s = draw(call, fb, LitVS{&d}, LitFS{&d, m.camera.eye}); break;
+      case View::shaded:
+        if (d.alphaMode == AlphaMode::mask) {
+          s = draw(call, fb, LitVS{&d}, LitFS<true>{&d, m.lighting});
+        } else {
+          s = draw(call, fb, LitVS{&d}, LitFS<false>{&d, m.lighting});
+        }
+        break;
     }
     total += s;
+    if (progress) progress(++done, m.order.size());
   }
   return total;
 }

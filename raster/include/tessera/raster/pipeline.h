@@ -131,6 +131,10 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
     area.x1 = std::min(ox + kTileSize - 1, plan.bounds.x1);
     area.y1 = std::min(oy + kTileSize - 1, plan.bounds.y1);
     DrawStats& stats = tileStats[tile];
+    bool any = false;
+    for (size_t c = 0; c < chunkCount && !any; ++c)
+      any = chunks[c].binOffset[tile] != chunks[c].binOffset[tile + 1];
+    if (!any) return;  // nothing binned here
     QuadShader<T, VT, FS, Trace> shader(plan.shade, fs, plan.target, trace, traceX, traceY);
     auto rowsOf = [&](int32_t qy) { return shader.rows(qy); };
     auto forEachTriangle = [&](auto&& body) {

@@ -81,6 +81,11 @@ class Texture2D {
   const MipLevel& level(int i) const { return levels_[size_t(i)]; }
   bool empty() const { return levels_.empty(); }
   bool srgb() const { return format_ == TexelFormat::rgba8Srgb; }
+  /// Level 0 is a power of two on both axes (then every level is).
+  bool isPowerOfTwo() const {
+    const int32_t w = width(), h = height();
+    return (w & (w - 1)) == 0 && (h & (h - 1)) == 0;
+  }
 
   /// Texel (x, y) of a level, decoded to linear float RGBA.
   glm::vec4 texel(int level, int32_t x, int32_t y) const;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 
 #include <glm/glm.hpp>
 
@@ -14,6 +15,13 @@
 namespace tessera::scene {
 
 struct Scene;
+
+/// A setting the user chose that cannot be honoured (a camera the scene does not have, an unknown
+/// technique or parameter): a bad argument, as opposed to a failure of the data.
+class SettingsError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
 
 /// Right-handed perspective projection (glm::perspective's layout); zFar = 0 means infinite.
 glm::mat4 perspective(float fovyRadians, float aspect, float zNear, float zFar, Convention c);
@@ -37,8 +45,9 @@ struct ResolvedCamera {
   const char* source = "automatic";  ///< "glTF camera", "look-at", "automatic"
 };
 
-/// Chooses the camera for a scene and an output aspect ratio. Throws std::invalid_argument when
-/// `choice.index` names a camera the scene does not have.
+/// Chooses the camera for a scene and an output aspect ratio (the projection always uses that
+/// aspect ratio, not the glTF camera's). Throws SettingsError when `choice.index` names a camera
+/// the scene does not have.
 ResolvedCamera resolveCamera(const Scene& scene, const CameraChoice& choice, float aspect,
                              Convention convention);
 

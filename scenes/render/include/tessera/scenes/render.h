@@ -1,19 +1,28 @@
 // Rendering a loaded glTF scene: its draws, debug views and the default lit shading.
 //
 // SceneRenderer turns a scene::Scene into tessera draws once (textures decoded and mipmapped,
-// samplers translated, cameras resolved) and then renders frames: clear, one draw per glTF
-// primitive in depth-first node order, done. Views replace shading with a debug output:
-//   uv         (fract(u), fract(v), 0, 1) of TEXCOORD_0, RGBA8 UNORM
-//   normal     normalize(world normal) * 0.5 + 0.5, RGBA8 UNORM
+// samplers translated, cameras resolved, missing normals and tangents computed) and then renders
+// frames: clear, one draw per glTF primitive in depth-first node order, done. Views replace
+// shading with a debug output (docs/scenes.md has the exact definitions):
+//   uv         (fract(u), fract(v), 0, 1) of TEXCOORD_0, perspective-correct, RGBA8 UNORM
+//   normal     normalize(world normal) * 0.5 + 0.5, RGBA8 UNORM; a primitive without NORMAL gets
+//              flat normals (glTF's rule)
 //   depth      window depth as grey, RGBA8 UNORM
 //   primitive  RGB = gl_PrimitiveID + 1 as a 24-bit integer (R the low byte), background 0
 //   lod        textureQueryLod(baseColorTexture, uv).x / 8 as grey, RGBA8 UNORM
 //   basecolor  baseColorFactor x base colour texture x COLOR_0, opaque, RGBA8 sRGB
 //   overdraw   covered fragments per pixel before the depth test (render() leaves the counts in
 //              R of an RGBA32F target; overdrawColor() maps them to the documented ramp)
-// Without a view, the technique shades into an RGBA32F target (linear light).
+// Without a view, the technique shades into an RGBA32F target (linear light). The one technique
+// so far is "lit": Lambert under one directional light plus a constant ambient term, emissive on
+// top, with glTF normal mapping (TANGENT, or MikkTSpace tangents generated when it is absent;
+// tangents.h). Its parameters (RenderSettings::params):
+//   light=x,y,z   direction towards the light in view space (x right, y up, z towards the viewer);
+//                 default -0.4,0.6,0.7 (from the upper left, in front)
+//   ambient=a     the constant term, 0..1 (default 0.15); the light contributes (1 - a) * N.L
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -63,10 +72,14 @@ int textureCoordSet(const TextureRef& t);
 /// 6 red, 7 magenta, 8 or more white.
 glm::vec4 overdrawColor(float count);
 
+/// The techniques SceneRenderer knows (for messages and --help).
+const std::vector<std::string>& techniqueNames();
+
 class SceneRenderer {
  public:
-  /// Prepares the scene for rendering. Throws std::invalid_argument for bad settings (unknown
-  /// technique, missing camera) and std::runtime_error for a texture that cannot be used.
+  /// Prepares the scene for rendering; `scene` must outlive the renderer. Throws
+  /// SettingsError (camera.h) for bad settings (unknown technique or parameter, a camera the scene
+  /// does not have) and std::runtime_error for a texture that cannot be used.
   SceneRenderer(const Scene& scene, const RenderSettings& settings);
   ~SceneRenderer();
 
@@ -75,8 +88,11 @@ class SceneRenderer {
   const ResolvedCamera& camera() const;
   uint64_t triangleCount() const;
 
+  /// Called after each draw of a frame with (draws done, draws in the frame).
+  using Progress = std::function<void(size_t done, size_t total)>;
+
   /// Renders one frame into targets of the settings' size: clear, then every draw.
-  DrawStats render(ColorTarget& color, DepthTarget& depth) const;
+  DrawStats render(ColorTarget& color, DepthTarget& depth, const Progress& progress = {}) const;
 
  private:
   struct Impl;
