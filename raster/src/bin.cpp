@@ -1,5 +1,7 @@
 #include "tessera/raster/bin.h"
 
+#include "tessera/raster/threading.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -84,10 +86,16 @@ struct ChunkBuilder {
   uint32_t stride;
   bool anyFlat;
 
-  // Sets up one post-clip triangle; `provoking` supplies flat components.
-  void emit(const ClipVertex c[3], const float* provoking, uint32_t primitiveId) {
+  // Sets up one post-clip triangle; `provoking` supplies flat components. `w` are the window
+  // positions when the caller has them (unclipped triangles), else null.
+  void emit(const ClipVertex c[3], const float* provoking, uint32_t primitiveId,
+            const WindowVertex* known = nullptr) {
     WindowVertex w[3];
     for (int k = 0; k < 3; ++k) {
+      if (known) {
+        w[k] = known[k];
+        continue;
+      }
       const glm::vec4& p = c[k].position;
       w[k] = toWindow(p.x, p.y, p.z, p.w, params.convention, params.viewport);
     }
@@ -114,8 +122,31 @@ struct ChunkBuilder {
 
 }  // namespace
 
+void classifyVertices(const AssemblyParams& params, const VertexStageOutput& vertices,
+                      const std::vector<uint8_t>& referenced, VertexClipData& out) {
+  const size_t n = vertices.position.size();
+  out.outcode.resize(n);
+  out.window.resize(n);
+  constexpr size_t kBlock = 2048;
+  parallelFor((n + kBlock - 1) / kBlock, [&](size_t b) {
+    const size_t end = std::min(n, (b + 1) * kBlock);
+    for (size_t v = b * kBlock; v < end; ++v) {
+      if (!referenced[v]) continue;
+      const glm::vec4& p = vertices.position[v];
+      if (!finite(p)) {
+        out.outcode[v] = kNonFinite;
+        continue;
+      }
+      uint8_t code = uint8_t(params.planes.outcode(p));
+      out.outcode[v] = code;
+      if (!code) out.window[v] = toWindow(p.x, p.y, p.z, p.w, params.convention, params.viewport);
+    }
+  });
+}
+
 void assembleChunk(const AssemblyParams& params, const VertexStageOutput& vertices,
-                   uint32_t first, uint32_t count, const TileGrid& grid, SetupChunk& out) {
+                   const VertexClipData& clip, uint32_t first, uint32_t count,
+                   const TileGrid& grid, SetupChunk& out) {
   const uint32_t stride = vertices.stride;
   ChunkBuilder b{params, vertices, grid, out, stride,
                  std::find(params.interpolation.begin(), params.interpolation.end(),
@@ -130,26 +161,23 @@ void assembleChunk(const AssemblyParams& params, const VertexStageOutput& vertic
 
   for (uint32_t tri = first; tri < first + count; ++tri) {
     const uint32_t* idx = &vertices.triangles[size_t(tri) * 3];
-    ClipVertex c[3];
-    uint32_t orCode = 0, andCode = ~0u;
-    bool ok = true;
-    for (int k = 0; k < 3; ++k) {
-      c[k].position = vertices.position[idx[k]];
-      c[k].varyings = vertices.varyings.data() + size_t(idx[k]) * stride;
-      ok = ok && finite(c[k].position);
-      uint32_t code = params.planes.outcode(c[k].position);
-      orCode |= code;
-      andCode &= code;
-    }
-    if (!ok) {  // NaN or Inf position: the triangle is dropped (a defined result)
+    const uint32_t c0 = clip.outcode[idx[0]], c1 = clip.outcode[idx[1]], c2 = clip.outcode[idx[2]];
+    const uint32_t orCode = c0 | c1 | c2;
+    if (orCode & kNonFinite) {  // NaN or Inf position: the triangle is dropped (a defined result)
       ++out.dropped;
       continue;
     }
-    if (andCode) continue;  // all three outside one plane
+    if (c0 & c1 & c2) continue;  // all three outside one plane
+    ClipVertex c[3];
+    for (int k = 0; k < 3; ++k) {
+      c[k].position = vertices.position[idx[k]];
+      c[k].varyings = vertices.varyings.data() + size_t(idx[k]) * stride;
+    }
     uint32_t primitiveId = vertices.primitiveId.empty() ? tri : vertices.primitiveId[tri];
     const float* provoking = c[provokingSlot].varyings;
     if (!orCode) {
-      b.emit(c, provoking, primitiveId);
+      const WindowVertex w[3] = {clip.window[idx[0]], clip.window[idx[1]], clip.window[idx[2]]};
+      b.emit(c, provoking, primitiveId, w);
       continue;
     }
     ++out.clipped;

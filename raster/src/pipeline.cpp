@@ -110,10 +110,12 @@ void assembleAndBin(const DrawPlan& plan, DrawScratch& scratch) {
   if (scratch.chunks.size() < chunkCount) scratch.chunks.resize(chunkCount);
   scratch.chunkCount = plan.bounds.empty() ? 0 : chunkCount;
   SetupChunk* chunks = scratch.chunks.data();
+  if (scratch.chunkCount == 0) return;
+  classifyVertices(plan.assembly, vertices, scratch.referenced, scratch.clip);
   parallelFor(scratch.chunkCount, [&](size_t c) {
     uint32_t first = uint32_t(c) * kTrianglesPerChunk;
     uint32_t count = std::min(kTrianglesPerChunk, triangles - first);
-    assembleChunk(plan.assembly, vertices, first, count, plan.grid, chunks[c]);
+    assembleChunk(plan.assembly, vertices, scratch.clip, first, count, plan.grid, chunks[c]);
   });
 }
 

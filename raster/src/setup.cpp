@@ -97,7 +97,8 @@ bool setupTriangle(const SetupParams& p, const WindowVertex v[3], TriangleSetup&
     ey2 = double(int64_t(Y[2]) - Y[0]) / scale;
     det = ex1 * ey2 - ex2 * ey1;
   }
-  const double l1x = ey2 / det, l1y = -ex2 / det, l2x = -ey1 / det, l2y = ex1 / det;
+  const double inv = 1.0 / det;
+  const double l1x = ey2 * inv, l1y = -ex2 * inv, l2x = -ey1 * inv, l2y = ex1 * inv;
   t.refX = bb.x0;
   t.refY = bb.y0;
   const double rx = double(bb.x0) + 0.5 - fx0, ry = double(bb.y0) + 0.5 - fy0;

@@ -61,9 +61,22 @@ struct AssemblyParams {
   std::vector<Interpolation> interpolation;  // one per varying float
 };
 
+/// What primitive assembly needs of each vertex, computed once per vertex rather than once per
+/// triangle that uses it: the clip outcode (bit i: outside plane i; kNonFinite: a NaN or infinite
+/// coordinate) and, for vertices inside every plane, the window position.
+inline constexpr uint8_t kNonFinite = 0x80;
+struct VertexClipData {
+  std::vector<uint8_t> outcode;
+  std::vector<WindowVertex> window;
+};
+/// Fills `out` for the vertices flagged in `referenced` (in parallel).
+void classifyVertices(const AssemblyParams& params, const VertexStageOutput& vertices,
+                      const std::vector<uint8_t>& referenced, VertexClipData& out);
+
 /// Clips, sets up and bins triangles [first, first + count) of `vertices`.
 void assembleChunk(const AssemblyParams& params, const VertexStageOutput& vertices,
-                   uint32_t first, uint32_t count, const TileGrid& grid, SetupChunk& out);
+                   const VertexClipData& clip, uint32_t first, uint32_t count,
+                   const TileGrid& grid, SetupChunk& out);
 
 /// Input assembly: expands a topology (and an optional index buffer) into a triangle list in
 /// `out` (replacing its contents). Throws std::invalid_argument when an index is not below

@@ -85,6 +85,7 @@ DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride);
 struct DrawScratch {
   VertexStageOutput vertices;
   std::vector<uint8_t> referenced;
+  VertexClipData clip;
   std::vector<SetupChunk> chunks;
   size_t chunkCount = 0;  // chunks in use by the current draw
   std::vector<DrawStats> tileStats;
@@ -246,6 +247,13 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
     tess(vertices);
     if (vertices.stride != stride)
       throw std::logic_error("a tessellation stage must keep the varyings' layout");
+    // The tessellation stage may have added vertices: every triangle vertex is referenced.
+    scratch.referenced.assign(vertices.position.size(), 0);
+    for (uint32_t v : vertices.triangles) {
+      if (v >= vertices.position.size())
+        throw std::logic_error("a tessellation stage produced an index past its vertices");
+      scratch.referenced[v] = 1;
+    }
   }
   detail::assembleAndBin(plan, scratch);
   DrawStats stats;
