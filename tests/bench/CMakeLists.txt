@@ -11,3 +11,6 @@ if(TARGET tessera_glscene)
   target_link_libraries(bench_scenes PRIVATE tessera_glscene)
   target_compile_definitions(bench_scenes PRIVATE TESSERA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 endif()
+
+add_executable(bench_memory bench_memory.cpp)
+target_link_libraries(bench_memory PRIVATE tessera_raster)

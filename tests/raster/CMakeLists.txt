@@ -3,6 +3,7 @@ tessera_test(test_raster
   test_coverage.cpp
   test_output_merger.cpp
   test_determinism.cpp
+  test_state.cpp
 )
 # Coverage against Mesa llvmpipe (skips where EGL gives no context).
 if(TARGET tessera_glref)
