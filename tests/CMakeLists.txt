@@ -15,6 +15,11 @@ function(tessera_test name)
 endfunction()
 
 foreach(dir raster shading scenes glref glref_compare bench install)
+  # The suites against the OpenGL reference need it built (-DTESSERA_GLREF=ON, the default).
+  if(dir MATCHES "^glref" AND NOT TARGET tessera_glref)
+    message(STATUS "tessera: tests/${dir} skipped (no OpenGL reference in this build)")
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

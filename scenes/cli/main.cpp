@@ -20,11 +20,10 @@
 #include <filesystem>
 #include <fstream>
 #include <new>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "tessera/raster/target.h"
 #include "tessera/raster/threading.h"
@@ -234,7 +233,8 @@ void applyOptions(Options& o, const std::vector<std::string>& args) {
 /// same rules); an error names the file and the key. Paths in the file are relative to it.
 void applySceneFile(Options& o, const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw SceneFileError(path + ": cannot open the scene file (" + std::strerror(errno) + ")");
+  if (!in)
+    throw SceneFileError(path + ": cannot open the scene file (" + std::strerror(errno) + ")");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
@@ -265,9 +265,8 @@ void applySceneFile(Options& o, const std::string& path) {
       continue;
     } else if (k == "description") {
       continue;
-    } else if (k == "size" || k == "view" || k == "technique" || k == "convention" ||
-               k == "cull" || k == "exposure" || k == "fov" || k == "near" || k == "far" ||
-               k == "camera") {
+    } else if (k == "size" || k == "view" || k == "technique" || k == "convention" || k == "cull" ||
+               k == "exposure" || k == "fov" || k == "near" || k == "far" || k == "camera") {
       args = {"--" + k, text()};
     } else if (k == "env") {
       args = {"--env", (dir / text()).string()};
@@ -302,13 +301,15 @@ void applySceneFile(Options& o, const std::string& path) {
 
 bool isSceneFile(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return ext == ".json";
 }
 
 std::string lowerExtension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return ext;
 }
 
@@ -346,8 +347,8 @@ Options parseRender(const std::vector<std::string>& args) {
     }
   }
   if (o.out.empty()) {
-    o.out = !o.sceneFileOutput.empty() ? o.sceneFileOutput
-                                       : fs::path(o.input).stem().string() + ".png";
+    o.out =
+        !o.sceneFileOutput.empty() ? o.sceneFileOutput : fs::path(o.input).stem().string() + ".png";
   }
   const std::string ext = lowerExtension(o.out);
   if (ext != ".png" && ext != ".exr" && ext != ".hdr")
@@ -377,7 +378,8 @@ class ProgressBar {
     last_ = now;
     shown_ = true;
     const int width = 30, filled = std::clamp(int(fraction * width + 0.5), 0, width);
-    std::fprintf(stderr, "\r%s [%s%s] %3d%%", label_.c_str(), std::string(size_t(filled), '#').c_str(),
+    std::fprintf(stderr, "\r%s [%s%s] %3d%%", label_.c_str(),
+                 std::string(size_t(filled), '#').c_str(),
                  std::string(size_t(width - filled), ' ').c_str(), int(fraction * 100.0 + 0.5));
     std::fflush(stderr);
   }
@@ -394,13 +396,13 @@ class ProgressBar {
 };
 
 /// The image written for the rendered target: float shading becomes sRGB-encoded 8-bit for PNG
-/// (after exposure); overdraw counts become the colour ramp; an sRGB view written to EXR/HDR is
-/// decoded to linear floats; everything else is written as is (UNORM views become 0..1 floats in
-/// EXR/HDR).
+/// (after exposure); overdraw counts become the colour ramp; 8-bit views written to EXR/HDR become
+/// floats (UNORM: c / 255; sRGB: decoded to linear); everything else is written as is.
 ColorTarget outputImage(const ColorTarget& target, const Options& o) {
   const bool png = lowerExtension(o.out) == ".png";
   if (o.settings.view == scene::View::overdraw) {
-    ColorTarget ramp(target.width(), target.height(), png ? Format::rgba8Unorm : Format::rgba32Float);
+    ColorTarget ramp(target.width(), target.height(),
+                     png ? Format::rgba8Unorm : Format::rgba32Float);
     for (int32_t y = 0; y < target.height(); ++y)
       for (int32_t x = 0; x < target.width(); ++x) {
         const glm::vec4 c = scene::overdrawColor(target.read(x, y).x);
@@ -425,16 +427,72 @@ ColorTarget outputImage(const ColorTarget& target, const Options& o) {
       }
     return out;
   }
-  if (target.format() == Format::rgba8Srgb && !png) {
+  if ((target.format() == Format::rgba8Srgb || target.format() == Format::rgba8Unorm) && !png) {
     ColorTarget out(target.width(), target.height(), Format::rgba32Float);
     for (int32_t y = 0; y < target.height(); ++y)
       for (int32_t x = 0; x < target.width(); ++x) {
-        const glm::vec4 c = target.read(x, y);  // decoded
+        const glm::vec4 c = target.read(x, y);  // c / 255, sRGB decoded
         std::memcpy(out.row(y) + size_t(x) * 16, &c, 16);
       }
     return out;
   }
   return target;
+}
+
+/// Writes a float image as Radiance RGBE (.hdr; RGB only: the format has no alpha), flat
+/// (uncompressed) scanlines, top row first. Like writeImage, through a temporary file renamed into
+/// place, so a failure leaves no partial file.
+void writeRadianceHdr(const ColorTarget& target, const std::string& path) {
+  const fs::path out(path);
+  std::string tmpName = ".";  // built step by step: GCC 12 misreports "." + string (-Wrestrict)
+  tmpName += out.stem().string();
+  tmpName += ".tmp";
+  tmpName += std::to_string(::getpid());
+  tmpName += out.extension().string();
+  const fs::path tmp = out.parent_path() / tmpName;
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y " << target.height() << " +X " << target.width()
+      << "\n";
+    std::vector<uint8_t> row(size_t(target.width()) * 4);
+    for (int32_t y = 0; y < target.height() && f; ++y) {
+      for (int32_t x = 0; x < target.width(); ++x) {
+        glm::vec4 c = target.read(x, y);
+        for (int k = 0; k < 3; ++k) c[k] = c[k] > 0.0f && c[k] <= 1e30f ? c[k] : 0.0f;  // NaN too
+        const float v = std::max({c.x, c.y, c.z});
+        uint8_t* p = &row[size_t(x) * 4];
+        if (v < 1e-32f) {
+          p[0] = p[1] = p[2] = p[3] = 0;
+          continue;
+        }
+        int e = 0;
+        const float scale = std::frexp(v, &e) * 256.0f / v;  // exact: frexp only splits the bits
+        for (int k = 0; k < 3; ++k) p[k] = uint8_t(std::min(c[k] * scale, 255.0f));
+        p[3] = uint8_t(e + 128);
+      }
+      f.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size()));
+    }
+    f.close();
+    if (!f) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error(path + ": cannot write (" + std::strerror(errno) + ")");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, out, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error(path + ": cannot rename the finished file into place");
+  }
+}
+
+void writeOutput(const ColorTarget& image, const std::string& path) {
+  if (lowerExtension(path) == ".hdr") {
+    writeRadianceHdr(image, path);
+  } else {
+    writeImage(image, path);
+  }
 }
 
 /// Renders and writes the image.
@@ -444,7 +502,8 @@ void run(const Options& o) {
   if (o.scalar) setSimdEnabled(false);
   const scene::Scene sc = scene::loadGltf(o.scene);
   if (!o.quiet)
-    for (const std::string& w : sc.warnings) std::fprintf(stderr, "tessera: warning: %s\n", w.c_str());
+    for (const std::string& w : sc.warnings)
+      std::fprintf(stderr, "tessera: warning: %s\n", w.c_str());
   const scene::SceneRenderer renderer(sc, o.settings);
   ColorTarget color(o.settings.width, o.settings.height, renderer.targetFormat());
   DepthTarget depth(o.settings.width, o.settings.height);
@@ -453,18 +512,19 @@ void run(const Options& o) {
   DrawStats stats;
   const int frames = o.repeat ? o.repeat + 1 : 1;  // the first of a timed run is the warm-up
   {
-    ProgressBar bar(showProgress, o.repeat ? "rendering " + std::to_string(frames) + " frames"
-                                           : "rendering");
+    ProgressBar bar(showProgress,
+                    o.repeat ? "rendering " + std::to_string(frames) + " frames" : "rendering");
     for (int f = 0; f < frames; ++f) {
       const auto a = std::chrono::steady_clock::now();
       stats = renderer.render(color, depth, [&](size_t done, size_t total) {
         bar.update((double(f) + double(done) / double(total)) / double(frames));
       });
       const auto b = std::chrono::steady_clock::now();
-      if (o.repeat && f > 0) times.push_back(std::chrono::duration<double, std::milli>(b - a).count());
+      if (o.repeat && f > 0)
+        times.push_back(std::chrono::duration<double, std::milli>(b - a).count());
     }
   }
-  writeImage(outputImage(color, o), o.out);
+  writeOutput(outputImage(color, o), o.out);
   if (o.repeat) {
     std::vector<double> sorted = times;
     std::sort(sorted.begin(), sorted.end());
@@ -561,7 +621,8 @@ int runDefaults(const std::vector<std::string>& args, const char* argv0) {
                 f.filename().string().c_str());
     std::fflush(stdout);
   }
-  const double all = std::chrono::duration<double>(std::chrono::steady_clock::now() - total0).count();
+  const double all =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - total0).count();
   if (!quiet)
     std::printf("done: %zu images in %s (%.1f s)\n", files.size(),
                 fs::absolute(outDir).string().c_str(), all);

@@ -7,3 +7,19 @@ target_link_libraries(test_gltf PRIVATE tessera_scenes nlohmann_json::nlohmann_j
 # supply (the angle distribution is printed).
 tessera_test(test_tangents test_tangents.cpp)
 target_link_libraries(test_tangents PRIVATE tessera_render)
+
+# The scene renderer's views against independent expectations: analytic UV, llvmpipe's primitive
+# ids (when the GL reference is built), transforms, cameras, samplers, sRGB, normal mapping.
+tessera_test(test_render test_render.cpp)
+target_link_libraries(test_render PRIVATE tessera_render nlohmann_json::nlohmann_json)
+if(TARGET tessera_glscene)
+  target_link_libraries(test_render PRIVATE tessera_glscene)
+  target_compile_definitions(test_render PRIVATE TESSERA_HAVE_GLREF=1)
+endif()
+
+# The `tessera` executable run as a process: exit codes, messages, no partial files, --repeat's JSON
+# line, scene files, `tessera defaults`.
+tessera_test(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE tessera_scenes nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE TESSERA_CLI="$<TARGET_FILE:tessera_cli>")
+add_dependencies(test_cli tessera_cli)

@@ -33,7 +33,8 @@ double angleDegrees(glm::vec3 a, glm::vec3 b) {
 
 /// A quad in the z = 0 plane (normal +z) spanning x, y in [x0, x0 + 1] x [0, 1], two triangles
 /// counter-clockwise; uvs given for the corners (x0, 0), (x0 + 1, 0), (x0 + 1, 1), (x0, 1).
-void addQuad(Primitive& p, float x0, glm::vec2 uv00, glm::vec2 uv10, glm::vec2 uv11, glm::vec2 uv01) {
+void addQuad(Primitive& p, float x0, glm::vec2 uv00, glm::vec2 uv10, glm::vec2 uv11,
+             glm::vec2 uv01) {
   const uint32_t b = uint32_t(p.positions.size());
   p.positions.insert(p.positions.end(), {{x0, 0, 0}, {x0 + 1, 0, 0}, {x0 + 1, 1, 0}, {x0, 1, 0}});
   p.normals.insert(p.normals.end(), 4, glm::vec3(0, 0, 1));
@@ -80,7 +81,8 @@ Stats compareWithSupplied(const Primitive& p, int uvSet) {
 void report(const char* name, const Stats& s) {
   std::printf(
       "%s: %zu vertices; angle to the supplied tangent (degrees): median %.4g, p90 %.4g, p99 %.4g, "
-      "p99.9 %.4g, max %.4g; within 0.1 deg %.2f%%, within 1 deg %.2f%%; handedness differs on %zu\n",
+      "p99.9 %.4g, max %.4g; within 0.1 deg %.2f%%, within 1 deg %.2f%%; handedness differs on "
+      "%zu\n",
       name, s.vertices, s.percentile(0.5), s.percentile(0.9), s.percentile(0.99),
       s.percentile(0.999), s.percentile(1.0), 100.0 * s.within(0.1), 100.0 * s.within(1.0),
       s.handednessMismatch);
@@ -189,7 +191,8 @@ TEST(tangentsFlatNormals, FaceNormalsAndUnwelding) {
   Primitive p;
   p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   p.texcoords[0] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
-  p.indices = {0, 1, 2, 0, 3, 1, 0, 0, 1};  // +z face, +y face (counter-clockwise seen from +y), degenerate
+  p.indices = {0, 1, 2, 0, 3,
+               1, 0, 0, 1};  // +z face, +y face (counter-clockwise seen from +y), degenerate
   const Primitive q = withFlatNormals(p);
   ASSERT_EQ(q.positions.size(), 9u);
   ASSERT_EQ(q.normals.size(), 9u);
@@ -217,14 +220,16 @@ TEST(tangentsModels, NormalTangentMirrorTestAgainstSupplied) {
   EXPECT_GE(st.within(1.0), 0.99) << "the issue's goal: 99% of vertices within 1 degree";
 }
 
-// FlightHelmet (Bevy's copy of Khronos' sample) supplies TANGENTs too, from another exporter.
+// FlightHelmet supplies TANGENTs too, but not from MikkTSpace (they match an unweighted average of
+// per-triangle tangents; docs/scenes.md): the distribution shows how far two generators differ.
 TEST(tangentsModels, FlightHelmetAgainstSupplied) {
   const Scene s = loadGltf(kModels + "/FlightHelmet/FlightHelmet.gltf", LoadOptions{false});
   Stats all;
   for (const Mesh& m : s.meshes)
     for (const Primitive& p : m.primitives) {
       if (p.tangents.empty()) continue;
-      const Stats st = compareWithSupplied(p, s.materials[size_t(p.material)].normalTexture.texCoord);
+      const Stats st =
+          compareWithSupplied(p, s.materials[size_t(p.material)].normalTexture.texCoord);
       all.vertices += st.vertices;
       all.handednessMismatch += st.handednessMismatch;
       all.angles.insert(all.angles.end(), st.angles.begin(), st.angles.end());

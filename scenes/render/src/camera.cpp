@@ -74,7 +74,7 @@ ResolvedCamera resolveCamera(const Scene& scene, const CameraChoice& choice, flo
 
   if (choice.index >= 0 && size_t(choice.index) >= scene.cameraInstances.size()) {
     throw SettingsError("--camera " + std::to_string(choice.index) + ": the scene has " +
-                                std::to_string(scene.cameraInstances.size()) + " camera(s)");
+                        std::to_string(scene.cameraInstances.size()) + " camera(s)");
   }
   const bool useGltf = !choice.eye && !scene.cameraInstances.empty();
   if (useGltf) {
@@ -101,7 +101,8 @@ ResolvedCamera resolveCamera(const Scene& scene, const CameraChoice& choice, flo
   }
   if (choice.eye) {
     r.eye = *choice.eye;
-    r.view = lookAt(*choice.eye, choice.centre.value_or(centre), choice.up.value_or(glm::vec3(0, 1, 0)));
+    r.view =
+        lookAt(*choice.eye, choice.centre.value_or(centre), choice.up.value_or(glm::vec3(0, 1, 0)));
     float dist = glm::length(centre - r.eye);
     r.zNear = choice.zNear.value_or(std::max(dist - radius * 1.5f, radius * 1e-3f));
     r.zFar = choice.zFar.value_or(dist + radius * 1.5f);

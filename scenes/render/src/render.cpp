@@ -14,8 +14,12 @@ namespace tessera::scene {
 
 std::optional<View> parseView(const std::string& n) {
   static const std::map<std::string, View> names = {
-      {"uv", View::uv},         {"normal", View::normal},       {"depth", View::depth},
-      {"primitive", View::primitive}, {"lod", View::lod},       {"basecolor", View::basecolor},
+      {"uv", View::uv},
+      {"normal", View::normal},
+      {"depth", View::depth},
+      {"primitive", View::primitive},
+      {"lod", View::lod},
+      {"basecolor", View::basecolor},
       {"overdraw", View::overdraw},
   };
   auto it = names.find(n);
@@ -25,14 +29,22 @@ std::optional<View> parseView(const std::string& n) {
 
 const char* viewName(View v) {
   switch (v) {
-    case View::shaded: return "shaded";
-    case View::uv: return "uv";
-    case View::normal: return "normal";
-    case View::depth: return "depth";
-    case View::primitive: return "primitive";
-    case View::lod: return "lod";
-    case View::basecolor: return "basecolor";
-    case View::overdraw: return "overdraw";
+    case View::shaded:
+      return "shaded";
+    case View::uv:
+      return "uv";
+    case View::normal:
+      return "normal";
+    case View::depth:
+      return "depth";
+    case View::primitive:
+      return "primitive";
+    case View::lod:
+      return "lod";
+    case View::basecolor:
+      return "basecolor";
+    case View::overdraw:
+      return "overdraw";
   }
   return "?";
 }
@@ -41,12 +53,30 @@ tessera::Sampler toSampler(const scene::Sampler& g) {
   tessera::Sampler s;
   s.magFilter = g.magFilter == 9728 ? Filter::nearest : Filter::linear;
   switch (g.minFilter) {
-    case 9728: s.minFilter = Filter::nearest; s.mipmapMode = MipmapMode::none; break;
-    case 9729: s.minFilter = Filter::linear; s.mipmapMode = MipmapMode::none; break;
-    case 9984: s.minFilter = Filter::nearest; s.mipmapMode = MipmapMode::nearest; break;
-    case 9985: s.minFilter = Filter::linear; s.mipmapMode = MipmapMode::nearest; break;
-    case 9986: s.minFilter = Filter::nearest; s.mipmapMode = MipmapMode::linear; break;
-    default: s.minFilter = Filter::linear; s.mipmapMode = MipmapMode::linear; break;
+    case 9728:
+      s.minFilter = Filter::nearest;
+      s.mipmapMode = MipmapMode::none;
+      break;
+    case 9729:
+      s.minFilter = Filter::linear;
+      s.mipmapMode = MipmapMode::none;
+      break;
+    case 9984:
+      s.minFilter = Filter::nearest;
+      s.mipmapMode = MipmapMode::nearest;
+      break;
+    case 9985:
+      s.minFilter = Filter::linear;
+      s.mipmapMode = MipmapMode::nearest;
+      break;
+    case 9986:
+      s.minFilter = Filter::nearest;
+      s.mipmapMode = MipmapMode::linear;
+      break;
+    default:
+      s.minFilter = Filter::linear;
+      s.mipmapMode = MipmapMode::linear;
+      break;
   }
   auto wrap = [](int w) {
     return w == 33071 ? AddressMode::clampToEdge
@@ -86,7 +116,7 @@ Texture2D toTexture(const Image& im, bool srgb) {
 
 glm::vec4 overdrawColor(float count) {
   static const glm::vec4 ramp[9] = {
-      {0, 0, 0, 1}, {0, 0, 1, 1}, {0, 1, 1, 1},   {0, 1, 0, 1}, {1, 1, 0, 1},
+      {0, 0, 0, 1},    {0, 0, 1, 1}, {0, 1, 1, 1}, {0, 1, 0, 1}, {1, 1, 0, 1},
       {1, 0.5f, 0, 1}, {1, 0, 0, 1}, {1, 0, 1, 1}, {1, 1, 1, 1},
   };
   int i = count < 0 ? 0 : (count > 8 ? 8 : int(count));
@@ -177,7 +207,8 @@ glm::vec<3, T> safeNormalize(const glm::vec<3, T>& v) {
   return v * inversesqrt(max(dot(v, v), T(1e-30f)));
 }
 
-// --- Views ------------------------------------------------------------------------------------------
+// --- Views
+// ------------------------------------------------------------------------------------------
 
 template <class T>
 struct BaseVaryings {
@@ -339,7 +370,8 @@ struct LitFS {
     const T facing = T(frag.gl_FrontFacing ? 1.0f : -1.0f);
     vec3 n = safeNormalize(in.normal) * facing;
     if (d->normal.texture) {
-      vec3 m = vec3(texture(*d->normal.texture, d->normal.sampler, in.normalUv)) * T(2.0f) - T(1.0f);
+      vec3 m =
+          vec3(texture(*d->normal.texture, d->normal.sampler, in.normalUv)) * T(2.0f) - T(1.0f);
       m = vec3(m.x * T(d->normalScale), m.y * T(d->normalScale), m.z);
       vec3 t = safeNormalize(in.tangent) * facing;
       vec3 b = safeNormalize(in.bitangent) * facing;
@@ -371,7 +403,7 @@ std::vector<float> parseNumbers(const std::string& key, const std::string& value
   }
   if (r.size() != n)
     throw SettingsError("--param " + key + ": expected " + std::to_string(n) +
-                                (n == 1 ? " number" : " comma-separated numbers"));
+                        (n == 1 ? " number" : " comma-separated numbers"));
   return r;
 }
 
@@ -390,7 +422,7 @@ Lighting litParameters(const std::map<std::string, std::string>& params, const g
         throw SettingsError("--param ambient: must be between 0 and 1");
     } else {
       throw SettingsError("--param " + key +
-                                  ": the lit technique has no such parameter (light, ambient)");
+                          ": the lit technique has no such parameter (light, ambient)");
     }
   }
   // The view matrix is a rotation and a translation: its transpose takes view directions to world.
@@ -540,9 +572,12 @@ SceneRenderer::~SceneRenderer() = default;
 Format SceneRenderer::targetFormat() const {
   switch (impl_->settings.view) {
     case View::shaded:
-    case View::overdraw: return Format::rgba32Float;
-    case View::basecolor: return impl_->settings.linear ? Format::rgba8Unorm : Format::rgba8Srgb;
-    default: return Format::rgba8Unorm;
+    case View::overdraw:
+      return Format::rgba32Float;
+    case View::basecolor:
+      return impl_->settings.linear ? Format::rgba8Unorm : Format::rgba8Srgb;
+    default:
+      return Format::rgba8Unorm;
   }
 }
 
@@ -569,13 +604,27 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
     call.indexCount = uint32_t(d.prim->indices.size());
     DrawStats s;
     switch (view) {
-      case View::basecolor: s = draw(call, fb, BaseVS{&d}, BaseColorFS{&d}); break;
-      case View::lod: s = draw(call, fb, BaseVS{&d}, LodFS{&d, &m.lodFallback}); break;
-      case View::uv: s = draw(call, fb, UvVS{&d}, UvFS{}); break;
-      case View::normal: s = draw(call, fb, NormalVS{&d}, NormalFS{}); break;
-      case View::depth: s = draw(call, fb, PositionVS{&d}, DepthFS{}); break;
-      case View::primitive: s = draw(call, fb, PositionVS{&d}, PrimitiveFS{}); break;
-      case View::overdraw: s = draw(call, fb, PositionVS{&d}, CountFS{}); break;
+      case View::basecolor:
+        s = draw(call, fb, BaseVS{&d}, BaseColorFS{&d});
+        break;
+      case View::lod:
+        s = draw(call, fb, BaseVS{&d}, LodFS{&d, &m.lodFallback});
+        break;
+      case View::uv:
+        s = draw(call, fb, UvVS{&d}, UvFS{});
+        break;
+      case View::normal:
+        s = draw(call, fb, NormalVS{&d}, NormalFS{});
+        break;
+      case View::depth:
+        s = draw(call, fb, PositionVS{&d}, DepthFS{});
+        break;
+      case View::primitive:
+        s = draw(call, fb, PositionVS{&d}, PrimitiveFS{});
+        break;
+      case View::overdraw:
+        s = draw(call, fb, PositionVS{&d}, CountFS{});
+        break;
       case View::shaded:
         if (d.alphaMode == AlphaMode::mask) {
           s = draw(call, fb, LitVS{&d}, LitFS<true>{&d, m.lighting});

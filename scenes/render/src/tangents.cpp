@@ -35,8 +35,8 @@ vec3 projectOnPlane(vec3 v, vec3 n) {
 
 /// acos(x) for x in [-1, 1], from basic IEEE operations only: acos(x) = 2 atan(sqrt((1-x)/(1+x))),
 /// atan halved twice with atan(t) = 2 atan(t / (1 + sqrt(1 + t^2))) and then its Taylor series
-/// (|t| <= tan(pi/16) < 0.2, so 24 terms reach below 1e-17). Double precision, then rounded to float
-/// as the reference rounds libm's acos.
+/// (|t| <= tan(pi/16) < 0.2, so 24 terms reach below 1e-17). Double precision, then rounded to
+/// float as the reference rounds libm's acos.
 float acosExact(float xf) {
   const double x = double(xf);
   if (!(x > -1.0)) return float(3.14159265358979323846);  // x = -1 (and NaN: never reached)
@@ -57,7 +57,8 @@ float acosExact(float xf) {
   return float(2.0 * a);
 }
 
-// --- Welding --------------------------------------------------------------------------------------
+// --- Welding
+// --------------------------------------------------------------------------------------
 
 struct VertexKey {
   uint32_t bits[8];
@@ -326,11 +327,14 @@ Primitive withGeneratedTangents(const Primitive& in, int uvSet) {
   p.tangents.assign(p.positions.size(), glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
   // Per original vertex: the corner results seen so far and the vertex that carries each.
   std::vector<std::vector<std::pair<glm::vec4, uint32_t>>> seen(in.positions.size());
-  auto same = [](const glm::vec4& a, const glm::vec4& b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  auto same = [](const glm::vec4& a, const glm::vec4& b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+  };
   for (size_t c = 0; c < p.indices.size(); ++c) {
     const uint32_t v = in.indices[c];
     auto& list = seen[v];
-    auto it = std::find_if(list.begin(), list.end(), [&](const auto& e) { return same(e.first, corners[c]); });
+    auto it = std::find_if(list.begin(), list.end(),
+                           [&](const auto& e) { return same(e.first, corners[c]); });
     if (it != list.end()) {
       p.indices[c] = it->second;
       continue;

@@ -244,11 +244,11 @@ class QuadShader {
     } else if constexpr (Trace::enabled) {
       traceResolve(t, k, qx, qy, covered, z, T(0.0f), covered);
     }
+    // The winner buffer is the tile's own: a whole-quad read-modify-write is always safe.
+    using I = qint_for<T>;
     uint32_t* w0 = winner + size_t(qy - oy) * kTileSize + size_t(qx - ox);
-    if (mask & 1u) w0[0] = k;
-    if (mask & 2u) w0[1] = k;
-    if (mask & 4u) w0[kTileSize] = k;
-    if (mask & 8u) w0[kTileSize + 1] = k;
+    select(qbool_for<T>::fromBits(mask), I(int32_t(k)), I::load2x2(w0, w0 + kTileSize))
+        .store2x2(w0, w0 + kTileSize);
   }
 
   /// The target rows of the quad row at window y = qy.

@@ -24,7 +24,8 @@ int threadCount();
 const char* schedulerName();
 
 /// Calls body(i) once for every i in [0, count), in parallel on threadCount() threads. Returns when
-/// all calls have finished. The first exception thrown by a body is rethrown here.
+/// all calls have finished. The first exception thrown by a body is rethrown here. A body must not
+/// call parallelFor itself (the std::thread scheduler would wait for itself).
 void parallelFor(size_t count, const std::function<void(size_t)>& body);
 
 /// Selects the SIMD lane types (true, the default) or the scalar reference lanes (false) for the

@@ -5,10 +5,9 @@
 // They use tessera::exact::tan, not std::tan, so a camera gives the same matrix on every CPU.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <optional>
 #include <stdexcept>
-
-#include <glm/glm.hpp>
 
 #include "tessera/raster/state.h"
 

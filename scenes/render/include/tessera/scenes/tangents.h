@@ -19,16 +19,15 @@
 //     5. triangles with two coincident positions copy the result of another corner of the vertex.
 //   The tangent is the averaged dP/ds; w = +1 or -1 is the group's orientation, expressed in glTF's
 //   convention (texture coordinate origin at the top-left, bitangent = cross(normal, tangent) * w
-//   points towards decreasing t, the +Y "green up" direction of glTF normal maps). See docs/scenes.md
-//   for how close this comes to the tangents real exporters write.
+//   points towards decreasing t, the +Y "green up" direction of glTF normal maps). See
+//   docs/scenes.md for how close this comes to the tangents real exporters write.
 //
 // All arithmetic is float, like the reference implementation's, with angles from an arc cosine made
 // of basic IEEE operations (no libm), so the results are the same bits on every CPU.
 #pragma once
 
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "tessera/scenes/scene.h"
 

@@ -1,0 +1,353 @@
+// Tests of the `tessera` command-line tool, run as a process (its path comes from CMake): exit
+// status 2 for bad arguments and 1 for failures, each with a message that names the file and the
+// element; never a partial output file; --repeat's JSON line; scene files; `tessera defaults`.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tessera/scenes/image_io.h"
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kModels = std::string(TESSERA_SOURCE_DIR) + "/scenes/assets/models";
+const std::string kBox = kModels + "/BoxTextured/BoxTextured.gltf";
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string t = (fs::temp_directory_path() / "tessera_cli_XXXXXX").string();
+    if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
+    path = t;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string operator/(const std::string& name) const { return (path / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name, std::ios::binary) << text;
+    return (path / name).string();
+  }
+  /// Every file in the folder (temporary files included).
+  std::vector<std::string> files() const {
+    std::vector<std::string> r;
+    for (const auto& e : fs::directory_iterator(path)) r.push_back(e.path().filename().string());
+    return r;
+  }
+};
+
+std::string quote(const std::string& s) {
+  std::string r = "'";
+  for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return r + "'";
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+/// Runs `tessera ARGS` with stdout and stderr captured in files (not a terminal).
+Result runTessera(const std::vector<std::string>& args) {
+  TempDir io;
+  std::string cmd = quote(TESSERA_CLI);
+  for (const std::string& a : args) cmd += " " + quote(a);
+  cmd += " >" + quote(io / "out") + " 2>" + quote(io / "err") + " </dev/null";
+  const int raw = std::system(cmd.c_str());
+  Result r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+  r.out = readText(io.path / "out");
+  r.err = readText(io.path / "err");
+  return r;
+}
+
+/// Runs several `tessera` command lines at once (each process mostly waits for its shared
+/// libraries to load, so this saves most of the time of running them one by one).
+std::vector<Result> runAll(const std::vector<std::vector<std::string>>& argsList) {
+  TempDir io;
+  std::string script;
+  for (size_t i = 0; i < argsList.size(); ++i) {
+    std::string cmd = quote(TESSERA_CLI);
+    for (const std::string& a : argsList[i]) cmd += " " + quote(a);
+    const std::string n = std::to_string(i);
+    script += "(" + cmd + " >" + quote(io / ("out" + n)) + " 2>" + quote(io / ("err" + n)) +
+              " </dev/null; echo $? >" + quote(io / ("status" + n)) + ") &\n";
+  }
+  script += "wait\n";
+  const std::string file = io.write("run.sh", script);
+  std::system(("sh " + quote(file)).c_str());
+  std::vector<Result> results(argsList.size());
+  for (size_t i = 0; i < argsList.size(); ++i) {
+    const std::string n = std::to_string(i);
+    results[i].status = std::atoi(readText(io.path / ("status" + n)).c_str());
+    results[i].out = readText(io.path / ("out" + n));
+    results[i].err = readText(io.path / ("err" + n));
+  }
+  return results;
+}
+
+#define EXPECT_CONTAINS(haystack, needle) \
+  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "message: " << (haystack)
+
+/// The image at `path` decoded (width, height, channels), through the loader's decoder.
+tessera::scene::Image readImage(const std::string& path) {
+  const std::string bytes = readText(path);
+  return tessera::scene::decodeImage(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(),
+                                     path, size_t(1) << 26);
+}
+
+}  // namespace
+
+TEST(cli, BadArgumentsExit2WithAMessageAndNoFile) {
+  // One of each kind (every process start costs ~0.4 s of loading OpenImageIO's libraries).
+  TempDir dir;
+  const std::string out = dir / "out.png";
+  struct Case {
+    std::vector<std::string> args;
+    const char* message;
+  } cases[] = {
+      {{"render"}, "no SCENE"},
+      {{"frobnicate"}, "unknown command"},
+      {{"render", kBox, "-o", out, "--bogus"}, "--bogus"},
+      {{"render", kBox, "-o", out, "--size", "0x5"}, "--size"},
+      {{"render", kBox, "-o", out, "--size"}, "--size needs a value"},
+      {{"render", kBox, "-o", out, "--view", "albedo"}, "--view"},
+      {{"render", kBox, "-o", out, "--convention", "d3d"}, "--convention"},
+      {{"render", kBox, "-o", out, "--look-at", "1,2,3"}, "--look-at"},
+      {{"render", kBox, "-o", out, "--near", "2", "--far", "1"}, "--near"},
+      {{"render", kBox, "-o", dir / "out.jpg"}, "unsupported extension"},
+      {{"render", kBox, "-o", out, "--technique", "raytrace"}, "raytrace"},
+      {{"render", kBox, "-o", out, "--param", "roughness=1"}, "roughness"},
+      {{"render", kBox, "-o", out, "--camera", "3"}, "--camera 3"},  // BoxTextured has none
+      {{"render", kBox, "-o", out, "--env", "sky.hdr"}, "not supported yet"},
+  };
+  std::vector<std::vector<std::string>> all;
+  for (const Case& c : cases) all.push_back(c.args);
+  const std::vector<Result> results = runAll(all);
+  for (size_t i = 0; i < all.size(); ++i) {
+    const Case& c = cases[i];
+    const Result& r = results[i];
+    std::string line;
+    for (const std::string& a : c.args) line += " " + a;
+    EXPECT_EQ(r.status, 2) << line << "\n" << r.err;
+    EXPECT_CONTAINS(r.err, c.message);
+    EXPECT_TRUE(r.out.empty()) << line;
+    EXPECT_TRUE(dir.files().empty()) << line << ": left a file behind";
+  }
+}
+
+TEST(cli, MissingAndCorruptFilesExit1NamingTheFile) {
+  TempDir dir;
+  const std::string out = dir / "out.png";
+  const std::string glb =
+      readText(kModels + "/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
+  // An accessor running past its buffer view: the message names the accessor.
+  const json past = {
+      {"asset", {{"version", "2.0"}}},
+      {"buffers",
+       {{{"byteLength", 36},
+         {"uri", "data:application/octet-stream;base64," + std::string(48, 'A')}}}},
+      {"bufferViews", {{{"buffer", 0}, {"byteLength", 36}}}},
+      {"accessors",
+       {{{"bufferView", 0}, {"componentType", 5126}, {"count", 5000}, {"type", "VEC3"}}}},
+      {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
+      {"nodes", {{{"mesh", 0}}}},
+      {"scenes", {{{"nodes", {0}}}}}};
+  struct Case {
+    std::string file;
+    const char* element;
+  } cases[] = {
+      {dir / "nowhere.gltf", ""},                       // missing
+      {dir.write("cut.glb", glb.substr(0, 5000)), ""},  // truncated GLB
+      {dir.write("junk.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": ["),
+       ""},  // corrupt JSON
+      {dir.write("past.gltf", past.dump()), "accessor 0"},
+      {dir.write("cycle.gltf", R"({"asset": {"version": "2.0"},
+          "nodes": [{"children": [1]}, {"children": [0]}], "scenes": [{"nodes": [0]}]})"),
+       "node"},
+  };
+  std::vector<std::vector<std::string>> all;
+  for (const Case& c : cases) all.push_back({"render", c.file, "-o", out});
+  const std::vector<Result> results = runAll(all);
+  for (size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(results[i].status, 1) << cases[i].file << ": " << results[i].err;
+    EXPECT_CONTAINS(results[i].err, cases[i].file);
+    EXPECT_CONTAINS(results[i].err, cases[i].element);
+  }
+  std::vector<std::string> left = dir.files();
+  std::erase_if(left, [](const std::string& f) { return f.find("out") == std::string::npos; });
+  EXPECT_TRUE(left.empty()) << "an output (or temporary) file was left: " << left.front();
+}
+
+TEST(cli, OutputIntoAMissingFolderFailsWithoutWriting) {
+  TempDir dir;
+  const Result r = runTessera({"render", kBox, "-o", dir / "no/such/folder/out.png"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_CONTAINS(r.err, "no/such/folder");
+  EXPECT_TRUE(dir.files().empty());
+  // A folder where the file should go.
+  fs::create_directory(dir.path / "taken.png");
+  const Result t = runTessera({"render", kBox, "-o", dir / "taken.png"});
+  EXPECT_EQ(t.status, 1) << t.err;
+  EXPECT_CONTAINS(t.err, "taken.png");
+  EXPECT_EQ(dir.files().size(), 1u);
+}
+
+TEST(cli, RepeatPrintsOneJsonLine) {
+  TempDir dir;
+  const Result r = runTessera({"render", kBox, "--size", "64x48", "--repeat", "3", "--threads", "2",
+                               "-o", dir / "box.png", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << "--quiet: " << r.err;
+  ASSERT_FALSE(r.out.empty());
+  EXPECT_EQ(r.out.back(), '\n');
+  EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "exactly one line: " << r.out;
+  const json j = json::parse(r.out);
+  for (const char* key : {"ms_per_frame", "ms_median", "triangles", "w", "h", "threads"})
+    EXPECT_TRUE(j.contains(key) && j[key].is_number()) << key;
+  EXPECT_EQ(j["w"], 64);
+  EXPECT_EQ(j["h"], 48);
+  EXPECT_EQ(j["threads"], 2);
+  EXPECT_EQ(j["triangles"], 12) << "BoxTextured: 12 triangles";
+  EXPECT_EQ(j["frames"], 3);
+  EXPECT_GT(j["ms_per_frame"].get<double>(), 0.0);
+  EXPECT_TRUE(fs::exists(dir / "box.png"));
+}
+
+TEST(cli, ProgressAndNotesOnlyOnStderr) {
+  TempDir dir;
+  const Result r = runTessera({"render", kBox, "--size", "32x32", "-o", dir / "a.png"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << "stdout carries results only";
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no progress bar when stderr is not a terminal";
+  EXPECT_CONTAINS(r.err, "wrote");
+  const Result q = runTessera({"render", kBox, "--size", "32x32", "-o", dir / "b.png", "--quiet"});
+  ASSERT_EQ(q.status, 0);
+  EXPECT_TRUE(q.err.empty()) << q.err;
+}
+
+TEST(cli, OutputFormatsByExtension) {
+  TempDir dir;
+  const std::vector<std::string> names = {"v.png", "v.exr", "v.hdr", "lit.exr", "lit.hdr"};
+  std::vector<std::vector<std::string>> all;
+  for (const std::string& name : names) {
+    all.push_back({"render", kBox, "--size", "40x30", "-o", dir / name, "--quiet"});
+    if (name[0] == 'v') all.back().insert(all.back().end(), {"--view", "uv"});
+  }
+  const std::vector<Result> results = runAll(all);
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string& name = names[i];
+    ASSERT_EQ(results[i].status, 0) << name << ": " << results[i].err;
+    const tessera::scene::Image im = readImage(dir / name);
+    EXPECT_EQ(im.width, 40) << name;
+    EXPECT_EQ(im.height, 30) << name;
+    const bool isFloat = name.find(".png") == std::string::npos;
+    EXPECT_EQ(im.type == tessera::scene::Image::Type::f32, isFloat) << name;
+  }
+}
+
+TEST(cli, SceneFileRendersAndTheCommandLineWins) {
+  TempDir dir;
+  const std::string scene =
+      dir.write("box.json", json{{"description", "a test"},
+                                 {"gltf", kBox},  // absolute: used as is
+                                 {"size", "80x60"},
+                                 {"view", "basecolor"},
+                                 {"look-at", {1.6, 1.3, 2.2, 0, 0, 0, 0, 1, 0}},
+                                 {"fov", 40},
+                                 {"params", {{"ambient", 0.3}}}}
+                                .dump());
+  Result r = runTessera({"render", scene, "-o", dir / "a.png", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  tessera::scene::Image im = readImage(dir / "a.png");
+  EXPECT_EQ(im.width, 80);
+  EXPECT_EQ(im.height, 60);
+  r = runTessera({"render", scene, "-o", dir / "b.png", "--size", "40x20", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  im = readImage(dir / "b.png");
+  EXPECT_EQ(im.width, 40);
+  EXPECT_EQ(im.height, 20);
+  // Relative glTF paths are relative to the scene file.
+  const std::string rel = fs::relative(kBox, dir.path).string();
+  const std::string relScene = dir.write("rel.json", json{{"gltf", rel}, {"size", "16x16"}}.dump());
+  r = runTessera({"render", relScene, "-o", dir / "c.png", "--quiet"});
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+TEST(cli, BadSceneFilesExit1NamingFileAndKey) {
+  TempDir dir;
+  const std::string out = dir / "out.png";
+  struct Case {
+    std::string text;
+    const char* message;
+  } cases[] = {
+      {json{{"gltf", kBox}, {"colour", "red"}}.dump(), "\"colour\": unknown key"},
+      {json{{"gltf", kBox}, {"size", "huge"}}.dump(), "\"size\""},
+      {json{{"gltf", kBox}, {"look-at", 3}}.dump(), "\"look-at\""},
+      {json{{"gltf", kBox}, {"linear", "yes"}}.dump(), "\"linear\""},
+      {json{{"size", "10x10"}}.dump(), "no \"gltf\""},
+      {"{ not json", "not valid JSON"},
+      {"[1, 2]", "JSON object"},
+  };
+  std::vector<std::vector<std::string>> all;
+  std::vector<std::string> files;
+  for (const Case& c : cases) {
+    files.push_back(dir.write("scene" + std::to_string(files.size()) + ".json", c.text));
+    all.push_back({"render", files.back(), "-o", out});
+  }
+  const std::vector<Result> results = runAll(all);
+  for (size_t i = 0; i < all.size(); ++i) {
+    const Result& r = results[i];
+    EXPECT_EQ(r.status, 1) << cases[i].text << "\n" << r.err;
+    EXPECT_CONTAINS(r.err, files[i]);
+    EXPECT_CONTAINS(r.err, cases[i].message);
+  }
+  EXPECT_FALSE(fs::exists(out));
+  const Result missing = runTessera({"render", dir / "absent.json", "-o", out});
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_CONTAINS(missing.err, dir / "absent.json");
+}
+
+TEST(cli, DefaultsWritesOneImagePerSceneFile) {
+  // A small set of our own (fast), then the real default set.
+  TempDir scenes, out;
+  scenes.write("a.json", json{{"gltf", kBox}, {"size", "32x24"}}.dump());
+  scenes.write(
+      "b.json",
+      json{{"gltf", kBox}, {"size", "24x24"}, {"view", "uv"}, {"output", "bee.png"}}.dump());
+  Result r = runTessera({"defaults", "--scenes", scenes.path.string(), "--out", out.path.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "a.png"));
+  EXPECT_TRUE(fs::exists(out / "bee.png"));
+  EXPECT_EQ(out.files().size(), 2u);
+  EXPECT_CONTAINS(r.out, "a.png");
+  EXPECT_CONTAINS(r.out, " ms");
+
+  TempDir all;
+  r = runTessera({"defaults", "--out", all.path.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  size_t sceneFiles = 0;
+  for (const auto& e : fs::directory_iterator(std::string(TESSERA_SOURCE_DIR) + "/scenes/defaults"))
+    sceneFiles += e.path().extension() == ".json";
+  EXPECT_EQ(all.files().size(), sceneFiles) << r.out;
+  EXPECT_CONTAINS(r.out, all.path.string());
+}
