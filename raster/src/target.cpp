@@ -3,6 +3,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -115,8 +116,15 @@ void writeImage(const ColorTarget& target, const std::string& path) {
   TypeDesc stored = TypeDesc::UINT8;
   if (target.format() == Format::rgba16Float) stored = TypeDesc::HALF;
   if (target.format() == Format::rgba32Float) stored = TypeDesc::FLOAT;
-  // The file gets the target's own precision where the format allows it.
-  OIIO::ImageSpec spec(target.width(), target.height(), 4, stored);
+  // The file gets the target's own precision where the format allows it. Radiance HDR holds RGB
+  // only: alpha is dropped there.
+  std::string ext = out.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const int channels = ext == ".hdr" ? 3 : 4;
+  // 8-bit data in a float file format becomes floats (c / 255), not 8-bit EXR channels.
+  const bool floatFile = ext == ".exr" || ext == ".hdr";
+  OIIO::ImageSpec spec(target.width(), target.height(), channels,
+                       floatFile && stored == TypeDesc::UINT8 ? TypeDesc::FLOAT : stored);
   spec.attribute("oiio:ColorSpace", target.format() == Format::rgba8Srgb ? "sRGB" : "Linear");
   auto fail = [&](const std::string& why) {
     std::error_code ec;
@@ -124,7 +132,8 @@ void writeImage(const ColorTarget& target, const std::string& path) {
     throw std::runtime_error(path + ": " + why);
   };
   if (!output->open(tmp.string(), spec)) fail(output->geterror());
-  if (!output->write_image(stored, target.data(), OIIO::AutoStride, OIIO::stride_t(target.rowPitch())))
+  if (!output->write_image(stored, target.data(), OIIO::stride_t(bytesPerPixel(target.format())),
+                           OIIO::stride_t(target.rowPitch())))
     fail(output->geterror());
   if (!output->close()) fail(output->geterror());
   output.reset();

@@ -439,61 +439,7 @@ ColorTarget outputImage(const ColorTarget& target, const Options& o) {
   return target;
 }
 
-/// Writes a float image as Radiance RGBE (.hdr; RGB only: the format has no alpha), flat
-/// (uncompressed) scanlines, top row first. Like writeImage, through a temporary file renamed into
-/// place, so a failure leaves no partial file.
-void writeRadianceHdr(const ColorTarget& target, const std::string& path) {
-  const fs::path out(path);
-  std::string tmpName = ".";  // built step by step: GCC 12 misreports "." + string (-Wrestrict)
-  tmpName += out.stem().string();
-  tmpName += ".tmp";
-  tmpName += std::to_string(::getpid());
-  tmpName += out.extension().string();
-  const fs::path tmp = out.parent_path() / tmpName;
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y " << target.height() << " +X " << target.width()
-      << "\n";
-    std::vector<uint8_t> row(size_t(target.width()) * 4);
-    for (int32_t y = 0; y < target.height() && f; ++y) {
-      for (int32_t x = 0; x < target.width(); ++x) {
-        glm::vec4 c = target.read(x, y);
-        for (int k = 0; k < 3; ++k) c[k] = c[k] > 0.0f && c[k] <= 1e30f ? c[k] : 0.0f;  // NaN too
-        const float v = std::max({c.x, c.y, c.z});
-        uint8_t* p = &row[size_t(x) * 4];
-        if (v < 1e-32f) {
-          p[0] = p[1] = p[2] = p[3] = 0;
-          continue;
-        }
-        int e = 0;
-        const float scale = std::frexp(v, &e) * 256.0f / v;  // exact: frexp only splits the bits
-        for (int k = 0; k < 3; ++k) p[k] = uint8_t(std::min(c[k] * scale, 255.0f));
-        p[3] = uint8_t(e + 128);
-      }
-      f.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size()));
-    }
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error(path + ": cannot write (" + std::strerror(errno) + ")");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, out, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot rename the finished file into place");
-  }
-}
-
-void writeOutput(const ColorTarget& image, const std::string& path) {
-  if (lowerExtension(path) == ".hdr") {
-    writeRadianceHdr(image, path);
-  } else {
-    writeImage(image, path);
-  }
-}
+void writeOutput(const ColorTarget& image, const std::string& path) { writeImage(image, path); }
 
 /// Renders and writes the image.
 void run(const Options& o) {

@@ -70,7 +70,10 @@ struct Result {
 Result runTessera(const std::vector<std::string>& args) {
   TempDir io;
   std::string cmd = quote(TESSERA_CLI);
-  for (const std::string& a : args) cmd += " " + quote(a);
+  for (const std::string& a : args) {
+    cmd += ' ';  // appended piecewise: GCC 12 misreports " " + string (-Wrestrict)
+    cmd += quote(a);
+  }
   cmd += " >" + quote(io / "out") + " 2>" + quote(io / "err") + " </dev/null";
   const int raw = std::system(cmd.c_str());
   Result r;
@@ -87,7 +90,10 @@ std::vector<Result> runAll(const std::vector<std::vector<std::string>>& argsList
   std::string script;
   for (size_t i = 0; i < argsList.size(); ++i) {
     std::string cmd = quote(TESSERA_CLI);
-    for (const std::string& a : argsList[i]) cmd += " " + quote(a);
+    for (const std::string& a : argsList[i]) {
+      cmd += ' ';
+      cmd += quote(a);
+    }
     const std::string n = std::to_string(i);
     script += "(" + cmd + " >" + quote(io / ("out" + n)) + " 2>" + quote(io / ("err" + n)) +
               " </dev/null; echo $? >" + quote(io / ("status" + n)) + ") &\n";

@@ -86,9 +86,10 @@ struct Framebuffer {
 };
 
 /// Writes a colour target through OpenImageIO; the format follows the extension (.png, .exr, .hdr,
-/// .tif, ...). 8-bit targets are written as 8-bit data (PNG), float targets as float (EXR/HDR);
-/// writing a float target to an 8-bit file clamps and rounds (no sRGB encoding: use the
-/// rgba8Srgb format for that). Writes to a temporary file and renames it, so a failure never
+/// .tif, ...). 8-bit targets are written as 8-bit data to 8-bit formats (PNG) and as floats c / 255
+/// to float formats (EXR, HDR); float targets as float (half for rgba16Float); writing a float
+/// target to an 8-bit file clamps and rounds (no sRGB encoding: use the rgba8Srgb format for
+/// that). HDR files hold RGB only: alpha is dropped. Writes to a temporary file and renames it, so a failure never
 /// leaves a partial file. Throws std::runtime_error naming the path on failure.
 void writeImage(const ColorTarget& target, const std::string& path);
 
