@@ -14,11 +14,13 @@
 
 namespace tessera::detail {
 
+// sampler_avx2.cpp. `offX`, `offY`: texel offsets added to the integer coordinates; `snapBits`:
+// Sampler::subTexelPrecisionBits as used (0 = off).
 void bilinearPotRepeatAvx2(const uint32_t* texels, int32_t width, int32_t height, int shift,
-                           __m128 sc, __m128 tc, __m128 out[4]);
+                           __m128 sc, __m128 tc, int offX, int offY, int snapBits, __m128 out[4]);
 void trilinearPotRepeatAvx2(const uint32_t* texels, const int32_t offset[2], const int32_t width[2],
                             const int32_t height[2], const int shift[2], __m128 sc, __m128 tc,
-                            float delta, __m128 out[4]);
+                            float delta, int offX, int offY, int snapBits, __m128 out[4]);
 
 namespace {
 
@@ -33,20 +35,22 @@ std::atomic<bool> gAvx2{avx2Default()};
 // --- The reference: one lane, one level ---------------------------------------------------------
 
 // Levels are filtered in "stored units" (codes for UNORM8); the border colour is converted to
-// them with `border` (the border colour times the divisor).
+// them with `border` (the border colour times the divisor). `off` is added to the integer texel
+// coordinates (before wrapping), as the spec adds the instruction's offset to (u, v).
 glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, const glm::vec4& border,
-                         Filter filter, float sc, float tc) {
+                         Filter filter, float sc, float tc, glm::ivec2 off) {
   const float u = sc * float(lv.width), v = tc * float(lv.height);
   if (filter == Filter::nearest) {
-    int32_t i = wrap(s.addressModeU, toTexelInt(std::floor(u)), lv.width);
-    int32_t j = wrap(s.addressModeV, toTexelInt(std::floor(v)), lv.height);
+    int32_t i = wrap(s.addressModeU, toTexelInt(std::floor(u)) + off.x, lv.width);
+    int32_t j = wrap(s.addressModeV, toTexelInt(std::floor(v)) + off.y, lv.height);
     if (i < 0 || j < 0) return border;
     return decode(lv, i, j);
   }
-  const float up = u - 0.5f, vp = v - 0.5f;
+  // u - 0.5, snapped to subTexelPrecisionBits when that is on.
+  const float up = linearCoord(s, u), vp = linearCoord(s, v);
   const float fu = std::floor(up), fv = std::floor(vp);
   const float a = up - fu, b = vp - fv;
-  const int32_t i0 = toTexelInt(fu), j0 = toTexelInt(fv);
+  const int32_t i0 = toTexelInt(fu) + off.x, j0 = toTexelInt(fv) + off.y;
   const int32_t iw0 = wrap(s.addressModeU, i0, lv.width), iw1 = wrap(s.addressModeU, i0 + 1, lv.width);
   const int32_t jw0 = wrap(s.addressModeV, j0, lv.height), jw1 = wrap(s.addressModeV, j0 + 1, lv.height);
   auto fetch = [&](int32_t i, int32_t j) {
@@ -63,14 +67,15 @@ glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, const glm::vec4&
   return r;
 }
 
-glm::vec4 sampleRef(const Texture2D& tex, const Sampler& s, float u, float v, float lambda) {
+glm::vec4 sampleRef(const Texture2D& tex, const Sampler& s, float u, float v, float lambda,
+                    glm::ivec2 off) {
   LevelChoice c = chooseLevels(tex.levels(), s, lambda);
   const glm::vec4 div = divisorOf(tex);
   const glm::vec4 border(s.borderColor.x * div.x, s.borderColor.y * div.y, s.borderColor.z * div.z,
                          s.borderColor.w * div.w);
-  glm::vec4 r = sampleLevelRef(view(tex, c.hi), s, border, c.filter, u, v);
+  glm::vec4 r = sampleLevelRef(view(tex, c.hi), s, border, c.filter, u, v, off);
   if (c.lo != c.hi) {
-    glm::vec4 lo = sampleLevelRef(view(tex, c.lo), s, border, c.filter, u, v);
+    glm::vec4 lo = sampleLevelRef(view(tex, c.lo), s, border, c.filter, u, v, off);
     for (int ch = 0; ch < 4; ++ch) r[ch] = (1.0f - c.delta) * r[ch] + c.delta * lo[ch];
   }
   for (int ch = 0; ch < 4; ++ch) r[ch] = r[ch] / div[ch];
@@ -84,20 +89,22 @@ glm::vec4 sampleRef(const Texture2D& tex, const Sampler& s, float u, float v, fl
 // filtered codes. Per channel and lane this is exactly sampleLevelRef's
 // (w00 c00 + w10 c10) + (w01 c01 + w11 c11).
 glm::vec<4, simd::qfloat> bilinearBytesSse(const LevelView& lv, const Sampler& s, simd::qfloat sc,
-                                           simd::qfloat tc) {
+                                           simd::qfloat tc, glm::ivec2 offset) {
   using simd::qfloat;
   using simd::qint;
+  const int snapBits = precisionBits(s.subTexelPrecisionBits);
   const bool pot = (lv.width & (lv.width - 1)) == 0 && (lv.height & (lv.height - 1)) == 0;
   const bool repeat = s.addressModeU == AddressMode::repeat && s.addressModeV == AddressMode::repeat;
   if (pot && repeat && gAvx2.load(std::memory_order_relaxed)) {
     int shift = 0;
     while ((1 << shift) < lv.width) ++shift;
     __m128 o[4];
-    bilinearPotRepeatAvx2(lv.bytes, lv.width, lv.height, shift, sc.v, tc.v, o);
+    bilinearPotRepeatAvx2(lv.bytes, lv.width, lv.height, shift, sc.v, tc.v, offset.x, offset.y,
+                          snapBits, o);
     return {qfloat(o[0]), qfloat(o[1]), qfloat(o[2]), qfloat(o[3])};
   }
-  const qfloat up = sc * qfloat(float(lv.width)) - qfloat(0.5f);
-  const qfloat vp = tc * qfloat(float(lv.height)) - qfloat(0.5f);
+  const qfloat up = snapToBits(sc * qfloat(float(lv.width)) - qfloat(0.5f), snapBits);
+  const qfloat vp = snapToBits(tc * qfloat(float(lv.height)) - qfloat(0.5f), snapBits);
   const qfloat fu = floor(up), fv = floor(vp);
   const qfloat a = up - fu, b = vp - fv;
   const qfloat ia = qfloat(1.0f) - a, ib = qfloat(1.0f) - b;
@@ -105,7 +112,8 @@ glm::vec<4, simd::qfloat> bilinearBytesSse(const LevelView& lv, const Sampler& s
   // Integer texel coordinates; the clamp keeps absurd coordinates (and NaN, via max/min's operand
   // order) inside int range, as toTexelInt does for the reference.
   const qfloat lim(1073741824.0f);
-  const qint i0 = toInt(min(max(fu, -lim), lim)), j0 = toInt(min(max(fv, -lim), lim));
+  const qint i0 = toInt(min(max(fu, -lim), lim)) + qint(offset.x);
+  const qint j0 = toInt(min(max(fv, -lim), lim)) + qint(offset.y);
   alignas(16) int32_t off[4][4];  // [corner][lane]
   if (pot && repeat) {
     const qint mx(lv.width - 1), my(lv.height - 1);
@@ -151,10 +159,11 @@ glm::vec<4, simd::qfloat> bilinearBytesSse(const LevelView& lv, const Sampler& s
 }
 
 template <class T>
-glm::vec<4, T> perLane(const Texture2D& tex, const Sampler& s, T u, T v, T lambda) {
+glm::vec<4, T> perLane(const Texture2D& tex, const Sampler& s, T u, T v, T lambda,
+                       glm::ivec2 off) {
   alignas(16) float c[4][4];
   for (int lane = 0; lane < 4; ++lane) {
-    glm::vec4 r = sampleRef(tex, s, u[lane], v[lane], lambda[lane]);
+    glm::vec4 r = sampleRef(tex, s, u[lane], v[lane], lambda[lane], off);
     for (int ch = 0; ch < 4; ++ch) c[ch][lane] = r[ch];
   }
   return glm::vec<4, T>(T::load(c[0]), T::load(c[1]), T::load(c[2]), T::load(c[3]));
@@ -170,13 +179,13 @@ void setAvx2Enabled(bool on) {
 
 template <>
 glm::vec<4, scalar::qfloat> sample2D(const Texture2D& tex, const Sampler& s, scalar::qfloat u,
-                                     scalar::qfloat v, scalar::qfloat lambda) {
-  return perLane(tex, s, u, v, lambda);
+                                     scalar::qfloat v, scalar::qfloat lambda, glm::ivec2 offset) {
+  return perLane(tex, s, u, v, lambda, offset);
 }
 
 template <>
 glm::vec<4, simd::qfloat> sample2D(const Texture2D& tex, const Sampler& s, simd::qfloat u,
-                                   simd::qfloat v, simd::qfloat lambda) {
+                                   simd::qfloat v, simd::qfloat lambda, glm::ivec2 offset) {
   // The fast path: one lambda for the quad (the default per-quad LOD), linear filtering of UNORM8
   // texels without border colour. Everything else goes lane by lane through the reference.
   const float l0 = lambda[0];
@@ -184,28 +193,58 @@ glm::vec<4, simd::qfloat> sample2D(const Texture2D& tex, const Sampler& s, simd:
   const bool fastFormat = isByteFormat(tex.format()) && !tex.srgb();
   const bool noBorder = s.addressModeU != AddressMode::clampToBorder &&
                         s.addressModeV != AddressMode::clampToBorder;
-  if (!uniform || !fastFormat || !noBorder) return perLane(tex, s, u, v, lambda);
+  if (!uniform || !fastFormat || !noBorder) return perLane(tex, s, u, v, lambda, offset);
   LevelChoice c = chooseLevels(tex.levels(), s, l0);
-  if (c.filter != Filter::linear) return perLane(tex, s, u, v, lambda);
+  if (c.filter != Filter::linear) return perLane(tex, s, u, v, lambda, offset);
   if (c.lo != c.hi && tex.isPowerOfTwo() && s.addressModeU == AddressMode::repeat &&
       s.addressModeV == AddressMode::repeat && gAvx2.load(std::memory_order_relaxed)) {
     const MipLevel& h = tex.level(c.hi);
     const MipLevel& l = tex.level(c.lo);
-    const int32_t offset[2] = {int32_t(h.offset), int32_t(l.offset)};
+    const int32_t levelOffset[2] = {int32_t(h.offset), int32_t(l.offset)};
     const int32_t width[2] = {h.width, l.width}, height[2] = {h.height, l.height};
     const int shift[2] = {__builtin_ctz(uint32_t(h.width)), __builtin_ctz(uint32_t(l.width))};
     __m128 o[4];
-    trilinearPotRepeatAvx2(tex.bytes(), offset, width, height, shift, u.v, v.v, c.delta, o);
+    trilinearPotRepeatAvx2(tex.bytes(), levelOffset, width, height, shift, u.v, v.v, c.delta,
+                           offset.x, offset.y, precisionBits(s.subTexelPrecisionBits), o);
     return {simd::qfloat(o[0]), simd::qfloat(o[1]), simd::qfloat(o[2]), simd::qfloat(o[3])};
   }
-  glm::vec<4, simd::qfloat> r = bilinearBytesSse(view(tex, c.hi), s, u, v);
+  glm::vec<4, simd::qfloat> r = bilinearBytesSse(view(tex, c.hi), s, u, v, offset);
   if (c.lo != c.hi) {
-    glm::vec<4, simd::qfloat> lo = bilinearBytesSse(view(tex, c.lo), s, u, v);
+    glm::vec<4, simd::qfloat> lo = bilinearBytesSse(view(tex, c.lo), s, u, v, offset);
     const simd::qfloat wd(c.delta), wh(1.0f - c.delta);
     for (int ch = 0; ch < 4; ++ch) r[ch] = wh * r[ch] + wd * lo[ch];
   }
   const simd::qfloat div(255.0f);
   return {r.x / div, r.y / div, r.z / div, r.w / div};
+}
+
+// --- textureGather --------------------------------------------------------------------------------
+
+glm::vec4 gatherLane(const Texture2D& tex, const Sampler& s, float sc, float tc, int comp,
+                     glm::ivec2 offset, const glm::ivec2* offsets) {
+  // The spec's Texel Gathering: the VK_FILTER_LINEAR rules pick the texels, on the base level.
+  comp = comp < 0 ? 0 : (comp > 3 ? 3 : comp);
+  const int32_t w = tex.width(0), h = tex.height(0);
+  const float up = linearCoord(s, sc * float(w)), vp = linearCoord(s, tc * float(h));
+  const int32_t i0 = toTexelInt(std::floor(up)), j0 = toTexelInt(std::floor(vp));
+  int32_t ti[4], tj[4];
+  if (offsets) {
+    // ConstOffsets: texel k is (i0, j0) + offsets[k].
+    for (int k = 0; k < 4; ++k) ti[k] = i0 + offsets[k].x, tj[k] = j0 + offsets[k].y;
+  } else {
+    const int32_t a = i0 + offset.x, b = j0 + offset.y;
+    // R = (i0, j1), G = (i1, j1), B = (i1, j0), A = (i0, j0).
+    ti[0] = a, tj[0] = b + 1;
+    ti[1] = a + 1, tj[1] = b + 1;
+    ti[2] = a + 1, tj[2] = b;
+    ti[3] = a, tj[3] = b;
+  }
+  glm::vec4 r;
+  for (int k = 0; k < 4; ++k) {
+    const int32_t x = wrap(s.addressModeU, ti[k], w), y = wrap(s.addressModeV, tj[k], h);
+    r[k] = (x < 0 || y < 0) ? s.borderColor[comp] : tex.texel(0, x, y)[comp];
+  }
+  return r;
 }
 
 }  // namespace tessera::detail

@@ -110,16 +110,30 @@ inline LevelChoice chooseLevels(int levels, const Sampler& s, float lambda) {
   if (s.mipmapMode == MipmapMode::none || q == 0) return c;
   float d = lambda > 0.0f ? lambda : 0.0f;  // NaN -> 0
   d = d < float(q) ? d : float(q);
-  const int fl = int(d);  // d is in [0, q]: truncation is floor
   if (s.mipmapMode == MipmapMode::nearest) {
     // ceil(d + 0.5) - 1: level fl unless fract(d) > 0.5.
+    const int fl = int(d);  // d is in [0, q]: truncation is floor
     c.hi = c.lo = (d - float(fl) > 0.5f) ? fl + 1 : fl;
   } else {
+    // mipmapPrecisionBits: d snapped to a multiple of 2^-bits (still in [0, q]), so delta is one.
+    // snapToBits with truncation for floor (exact: d * 2^bits + 0.5 is positive and below 2^31),
+    // which keeps this function free of a libm call.
+    if (const int bits = precisionBits(s.mipmapPrecisionBits); bits != 0) [[unlikely]] {
+      const float scale = float(1 << bits);
+      d = float(int32_t(d * scale + 0.5f)) * (1.0f / scale);
+    }
+    const int fl = int(d);
     c.hi = fl;
     c.lo = fl + 1 > q ? q : fl + 1;
     c.delta = d - float(fl);
   }
   return c;
+}
+
+/// The linear filter's coordinate along one axis: the unnormalized coordinate minus 0.5 (u - 0.5),
+/// snapped to the sampler's subTexelPrecisionBits; i0 = floor of it, the fraction is what is left.
+inline float linearCoord(const Sampler& s, float u) {
+  return snapToBits(u - 0.5f, precisionBits(s.subTexelPrecisionBits));
 }
 
 }  // namespace sampling

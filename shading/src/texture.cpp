@@ -1,11 +1,13 @@
 #include "tessera/shading/texture.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 
 #include "tessera/shading/color.h"
+#include "tessera/shading/exactmath.h"
 
 namespace tessera {
 
@@ -59,7 +61,7 @@ void Texture2D::layoutLevels(int32_t width, int32_t height, bool mipmaps) {
 }
 
 Texture2D Texture2D::fromPixels(int32_t width, int32_t height, int channels, int componentBytes,
-                                const void* data, bool srgb, bool mipmaps) {
+                                const void* data, bool srgb, bool mipmaps, MipFilter mipFilter) {
   if (channels < 1 || channels > 4)
     throw std::invalid_argument("texture: " + std::to_string(channels) + " channels");
   if (componentBytes != 1 && componentBytes != 2 && componentBytes != 4)
@@ -101,7 +103,7 @@ Texture2D Texture2D::fromPixels(int32_t width, int32_t height, int channels, int
       t.floats_[i] = glm::vec4(c[0], c[1], c[2], c[3]);
     }
   }
-  if (mipmaps) t.generateMipmaps();
+  if (mipmaps) t.generateMipmaps(mipFilter);
   return t;
 }
 
@@ -146,7 +148,103 @@ glm::vec4 Texture2D::texel(int level, int32_t x, int32_t y) const {
   return {unorm8ToFloat(c[0]), unorm8ToFloat(c[1]), unorm8ToFloat(c[2]), unorm8ToFloat(c[3])};
 }
 
-void Texture2D::generateMipmaps(MipFilter) {
+void Texture2D::storeLinear(size_t i, const glm::vec4& s) {
+  if (isByteFormat(format_)) {
+    const bool srgb = format_ == TexelFormat::rgba8Srgb;
+    uint8_t c[4];
+    for (int k = 0; k < 4; ++k) c[k] = (srgb && k < 3) ? linearToSrgb8(s[k]) : floatToUnorm8(s[k]);
+    bytes_[i] = uint32_t(c[0]) | uint32_t(c[1]) << 8 | uint32_t(c[2]) << 16 | uint32_t(c[3]) << 24;
+  } else {
+    floats_[i] = s;
+  }
+}
+
+namespace {
+
+// One tap of a separable mip filter: an index into the old level's row (or column) and its weight.
+struct Tap {
+  int32_t index;
+  double weight;
+};
+
+// Lanczos-3: sinc(t) sinc(t / 3) for |t| < 3 (exact:: sin: the same bits on every CPU).
+double lanczos3(double t) {
+  if (t == 0.0) return 1.0;
+  if (t <= -3.0 || t >= 3.0) return 0.0;
+  const double pi = 3.14159265358979323846;
+  const double x = pi * t;
+  return 3.0 * exact::sin(x) * exact::sin(x / 3.0) / (x * x);
+}
+
+// The taps of each new texel along one axis, n old texels -> m new ones.
+std::vector<std::vector<Tap>> axisTaps(int32_t n, int32_t m, MipFilter filter) {
+  std::vector<std::vector<Tap>> taps(static_cast<size_t>(m));
+  if (n == m) {
+    for (int32_t x = 0; x < m; ++x) taps[size_t(x)].push_back({x, 1.0});
+    return taps;
+  }
+  const double r = double(n) / double(m);  // old texels per new texel (2 for even n)
+  for (int32_t x = 0; x < m; ++x) {
+    std::vector<Tap>& t = taps[size_t(x)];
+    if (filter == MipFilter::area) {
+      // The new texel covers [x r, (x + 1) r) of the old axis.
+      const double lo = double(x) * r, hi = double(x + 1) * r;
+      for (int32_t i = int32_t(lo); i < n && double(i) < hi; ++i) {
+        const double a = std::max(lo, double(i)), b = std::min(hi, double(i + 1));
+        if (b > a) t.push_back({i, (b - a) / r});
+      }
+    } else {
+      // Lanczos-3 in new-texel units, centred on the new texel's centre (x + 0.5) r.
+      const double c = (double(x) + 0.5) * r, radius = 3.0 * r;
+      const int32_t first = int32_t(std::floor(c - radius)), last = int32_t(std::ceil(c + radius));
+      double sum = 0.0;
+      for (int32_t i = first; i <= last; ++i) {
+        const double w = lanczos3((double(i) + 0.5 - c) / r);
+        if (w == 0.0) continue;
+        const int32_t idx = std::clamp(i, 0, n - 1);  // clamp to edge
+        if (!t.empty() && t.back().index == idx) {
+          t.back().weight += w;
+        } else {
+          t.push_back({idx, w});
+        }
+        sum += w;
+      }
+      for (Tap& tap : t) tap.weight /= sum;
+    }
+  }
+  return taps;
+}
+
+}  // namespace
+
+void Texture2D::separableLevel(int l, MipFilter filter) {
+  // Rows first, then columns, in double, in linear space.
+  const MipLevel& src = levels_[size_t(l - 1)];
+  const MipLevel& dst = levels_[size_t(l)];
+  const auto tx = axisTaps(src.width, dst.width, filter);
+  const auto ty = axisTaps(src.height, dst.height, filter);
+  std::vector<glm::dvec4> old(size_t(src.width) * size_t(src.height));
+  for (int32_t y = 0; y < src.height; ++y)
+    for (int32_t x = 0; x < src.width; ++x)
+      old[size_t(y) * size_t(src.width) + size_t(x)] = glm::dvec4(texel(l - 1, x, y));
+  std::vector<glm::dvec4> rows(size_t(dst.width) * size_t(src.height), glm::dvec4(0.0));
+  for (int32_t y = 0; y < src.height; ++y)
+    for (int32_t x = 0; x < dst.width; ++x) {
+      glm::dvec4 a(0.0);
+      for (const Tap& t : tx[size_t(x)])
+        a += t.weight * old[size_t(y) * size_t(src.width) + size_t(t.index)];
+      rows[size_t(y) * size_t(dst.width) + size_t(x)] = a;
+    }
+  for (int32_t y = 0; y < dst.height; ++y)
+    for (int32_t x = 0; x < dst.width; ++x) {
+      glm::dvec4 a(0.0);
+      for (const Tap& t : ty[size_t(y)])
+        a += t.weight * rows[size_t(t.index) * size_t(dst.width) + size_t(x)];
+      storeLinear(dst.offset + size_t(y) * size_t(dst.width) + size_t(x), glm::vec4(a));
+    }
+}
+
+void Texture2D::generateMipmaps(MipFilter filter) {
   // Rebuild the chain from level 0 (the layout may have been a single level).
   const int32_t w0 = levels_[0].width, h0 = levels_[0].height;
   std::vector<uint32_t> base8;
@@ -162,8 +260,11 @@ void Texture2D::generateMipmaps(MipFilter) {
   } else {
     std::copy(baseF.begin(), baseF.end(), floats_.begin());
   }
-  const bool srgb = format_ == TexelFormat::rgba8Srgb;
   for (size_t l = 1; l < levels_.size(); ++l) {
+    if (filter != MipFilter::box) {
+      separableLevel(int(l), filter);
+      continue;
+    }
     const MipLevel& src = levels_[l - 1];
     const MipLevel& dst = levels_[l];
     for (int32_t y = 0; y < dst.height; ++y) {
@@ -174,14 +275,7 @@ void Texture2D::generateMipmaps(MipFilter) {
         glm::vec4 s = (texel(int(l) - 1, x0, y0) + texel(int(l) - 1, x1, y0)) +
                       (texel(int(l) - 1, x0, y1) + texel(int(l) - 1, x1, y1));
         s *= 0.25f;
-        size_t i = dst.offset + size_t(y) * size_t(dst.width) + size_t(x);
-        if (isByteFormat(format_)) {
-          uint8_t c[4];
-          for (int k = 0; k < 4; ++k) c[k] = (srgb && k < 3) ? linearToSrgb8(s[k]) : floatToUnorm8(s[k]);
-          bytes_[i] = uint32_t(c[0]) | uint32_t(c[1]) << 8 | uint32_t(c[2]) << 16 | uint32_t(c[3]) << 24;
-        } else {
-          floats_[i] = s;
-        }
+        storeLinear(dst.offset + size_t(y) * size_t(dst.width) + size_t(x), s);
       }
     }
   }

@@ -201,20 +201,22 @@ LevelView view3D(const Texture3D& tex, int level) {
 }
 
 glm::vec4 sampleLevel3D(const LevelView& lv, const Sampler3D& s3, const glm::vec4& border,
-                        Filter filter, glm::vec3 p) {
+                        Filter filter, glm::vec3 p, glm::ivec3 off) {
   const Sampler& s = s3.sampler;
   const float u = p.x * float(lv.width), v = p.y * float(lv.height), w = p.z * float(lv.depth);
   if (filter == Filter::nearest) {
-    const int32_t i = wrap(s.addressModeU, toTexelInt(floor(u)), lv.width);
-    const int32_t j = wrap(s.addressModeV, toTexelInt(floor(v)), lv.height);
-    const int32_t k = wrap(s3.addressModeW, toTexelInt(floor(w)), lv.depth);
+    const int32_t i = wrap(s.addressModeU, toTexelInt(floor(u)) + off.x, lv.width);
+    const int32_t j = wrap(s.addressModeV, toTexelInt(floor(v)) + off.y, lv.height);
+    const int32_t k = wrap(s3.addressModeW, toTexelInt(floor(w)) + off.z, lv.depth);
     if (i < 0 || j < 0 || k < 0) return border;
     return decode(lv, i, j, k);
   }
-  const float up = u - 0.5f, vp = v - 0.5f, wp = w - 0.5f;
+  // u - 0.5 etc., snapped to subTexelPrecisionBits when that is on.
+  const float up = linearCoord(s, u), vp = linearCoord(s, v), wp = linearCoord(s, w);
   const float fu = floor(up), fv = floor(vp), fw = floor(wp);
   const float a = up - fu, b = vp - fv, g = wp - fw;
-  const int32_t i0 = toTexelInt(fu), j0 = toTexelInt(fv), k0 = toTexelInt(fw);
+  const int32_t i0 = toTexelInt(fu) + off.x, j0 = toTexelInt(fv) + off.y,
+                k0 = toTexelInt(fw) + off.z;
   const int32_t is[2] = {wrap(s.addressModeU, i0, lv.width), wrap(s.addressModeU, i0 + 1, lv.width)};
   const int32_t js[2] = {wrap(s.addressModeV, j0, lv.height),
                          wrap(s.addressModeV, j0 + 1, lv.height)};
@@ -238,13 +240,14 @@ glm::vec4 sampleLevel3D(const LevelView& lv, const Sampler3D& s3, const glm::vec
 
 }  // namespace
 
-glm::vec4 sample3DLane(const Texture3D& tex, const Sampler3D& s, glm::vec3 p, float lambda) {
+glm::vec4 sample3DLane(const Texture3D& tex, const Sampler3D& s, glm::vec3 p, float lambda,
+                       glm::ivec3 offset) {
   const LevelChoice lc = chooseLevels(tex.levels(), s.sampler, lambda);
   const glm::vec4 div = divisorOf(tex.format());
   const glm::vec4 border = s.sampler.borderColor * div;
-  glm::vec4 r = sampleLevel3D(view3D(tex, lc.hi), s, border, lc.filter, p);
+  glm::vec4 r = sampleLevel3D(view3D(tex, lc.hi), s, border, lc.filter, p, offset);
   if (lc.lo != lc.hi) {
-    const glm::vec4 lo = sampleLevel3D(view3D(tex, lc.lo), s, border, lc.filter, p);
+    const glm::vec4 lo = sampleLevel3D(view3D(tex, lc.lo), s, border, lc.filter, p, offset);
     for (int ch = 0; ch < 4; ++ch) r[ch] = (1.0f - lc.delta) * r[ch] + lc.delta * lo[ch];
   }
   for (int ch = 0; ch < 4; ++ch) r[ch] = r[ch] / div[ch];

@@ -257,7 +257,7 @@ glm::vec4 sampleFaceLevel(const TextureCube& tex, const CubeSampler& cs, int fac
     j = j < 0 ? 0 : (j >= n ? n - 1 : j);
     return decode(lv, i, j);
   }
-  const float up = u - 0.5f, vp = v - 0.5f;
+  const float up = linearCoord(sm, u), vp = linearCoord(sm, v);  // subTexelPrecisionBits
   const float fu = floor(up), fv = floor(vp);
   const float a = up - fu, b = vp - fv;
   const int32_t i0 = toTexelInt(fu), j0 = toTexelInt(fv);

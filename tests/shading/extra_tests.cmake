@@ -5,3 +5,5 @@ tessera_test(test_formats test_formats.cpp)
 # The tests write small images of their own through OpenImageIO.
 target_link_libraries(test_cube PRIVATE OpenImageIO::OpenImageIO)
 target_link_libraries(test_formats PRIVATE OpenImageIO::OpenImageIO)
+# LOD against an analytic plane (isotropic and anisotropic).
+tessera_test(test_lod test_lod.cpp)

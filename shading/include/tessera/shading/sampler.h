@@ -11,7 +11,15 @@
 //   - texel coordinates u = s * width, v = t * height of the level; nearest takes floor(u);
 //     linear takes floor(u - 0.5) and the next texel with weight fract(u - 0.5);
 //   - wrap modes on integer texel coordinates as the spec's table defines them; clampToBorder reads
-//     the border colour outside.
+//     the border colour outside;
+//   - anisotropic filtering (Sampler::maxAnisotropy > 1): the spec's example rule, N = ceil(eta)
+//     isotropic samples along the major screen axis, eta = min(rho_max / rho_min, maxAnisotropy),
+//     lambda_base = log2(rho_max / eta);
+//   - offsets (textureOffset, ...) are added to the integer texel coordinates; textureGather
+//     returns the 2 x 2 linear footprint of level 0 in the spec's order i0j1, i1j1, i1j0, i0j0;
+//   - Sampler::subTexelPrecisionBits / mipmapPrecisionBits quantize the filter fractions as GPUs
+//     do (0, the default, keeps full float).
+// docs/sampling.md states every rule and choice.
 // Implicit derivatives (texture()) come from the quad, as on a GPU: by default one LOD per quad
 // from the coarse derivatives (llvmpipe does the same); LodDerivatives::perPixel uses each lane's
 // fine derivatives instead.
@@ -19,6 +27,9 @@
 // Two implementations compute every lookup: the SIMD lanes use an SSE2 kernel, the scalar lanes a
 // plain per-lane reference; they perform the same float operations and return the same bits.
 #pragma once
+
+#include <array>
+#include <type_traits>
 
 #include <glm/glm.hpp>
 
@@ -35,6 +46,11 @@ enum class MipmapMode { none, nearest, linear };
 enum class AddressMode { repeat, mirroredRepeat, clampToEdge, clampToBorder, mirrorClampToEdge };
 enum class LodApproximation { exact, maxAbs };
 enum class LodDerivatives { perQuad, perPixel };
+/// The LOD of an anisotropic lookup: the spec's lambda_base = log2(rho_max / eta) (`ratio`, the
+/// default), or log2(rho_max / N) with the sample count N = ceil(eta) in place of eta
+/// (`sampleCount`, which the spec allows: "an implementation may use N as an approximation of
+/// eta"). They agree whenever eta is an integer (e.g. clamped to maxAnisotropy).
+enum class AnisotropyLod { ratio, sampleCount };
 
 /// Sampler state (Vulkan's VkSamplerCreateInfo, less what later issues add).
 struct Sampler {
@@ -49,10 +65,25 @@ struct Sampler {
   glm::vec4 borderColor{0.0f};
   LodApproximation lodApproximation = LodApproximation::exact;
   LodDerivatives lodDerivatives = LodDerivatives::perQuad;
+  /// Anisotropic filtering of 2D lookups with derivatives (texture, textureGrad and their Offset
+  /// forms): 1 is off (Vulkan's anisotropyEnable = false); values are clamped to
+  /// [1, kMaxSamplerAnisotropy]. Cube and 3D lookups ignore it.
+  float maxAnisotropy = 1.0f;
+  AnisotropyLod anisotropyLod = AnisotropyLod::ratio;
+  /// Vulkan's subTexelPrecisionBits: 0 (the default) keeps the linear filter's fractions in full
+  /// float; 1..16 snaps u - 0.5 and v - 0.5 (and w - 0.5 in 3D) to the nearest multiple of 2^-bits
+  /// before the integer coordinates and fractions are taken, so every weight is a multiple of
+  /// 2^-bits (GPUs have 8; Vulkan requires at least 4). Nearest filtering is not affected.
+  int subTexelPrecisionBits = 0;
+  /// Vulkan's mipmapPrecisionBits: 0 keeps the mip fraction delta in full float; 1..16 snaps d to
+  /// the nearest multiple of 2^-bits for MipmapMode::linear (GPUs have 8; Vulkan requires 4).
+  int mipmapPrecisionBits = 0;
 };
 
 /// Largest |mipLodBias + bias| (Vulkan's maxSamplerLodBias on common desktop GPUs).
 inline constexpr float kMaxSamplerLodBias = 16.0f;
+/// Largest maxAnisotropy (Vulkan's maxSamplerAnisotropy on desktop GPUs).
+inline constexpr float kMaxSamplerAnisotropy = 16.0f;
 
 namespace detail {
 
@@ -61,12 +92,35 @@ namespace detail {
 bool avx2Enabled();
 void setAvx2Enabled(bool on);
 
-/// Filters lanes at normalized (s, t) with per-lane lambda (bias and clamps already applied).
+/// A precision-bits setting as used: 0 (off) or 1..16.
+constexpr int precisionBits(int bits) { return bits <= 0 ? 0 : (bits > 16 ? 16 : bits); }
+/// The effective maxAnisotropy: clamped to [1, 16], NaN gives 1 (off).
+constexpr float effectiveMaxAnisotropy(float a) {
+  return a > 1.0f ? (a < kMaxSamplerAnisotropy ? a : kMaxSamplerAnisotropy) : 1.0f;
+}
+/// The sub-texel / mip-fraction snap: x rounded to the nearest multiple of 2^-bits (halves up),
+/// or x unchanged when bits is 0. Lanes and floats take the same operations.
+template <class T>
+inline T snapToBits(T x, int bits) {
+  if (bits == 0) return x;
+  const float scale = float(1 << bits);
+  return floor(x * T(scale) + T(0.5f)) * T(1.0f / scale);
+}
+
+/// Filters lanes at normalized (s, t) with per-lane lambda (bias and clamps already applied);
+/// `offset` is added to the integer texel coordinates (textureOffset and friends).
 /// Explicitly instantiated for simd::qfloat and scalar::qfloat in sampler.cpp.
 template <class T>
-glm::vec<4, T> sample2D(const Texture2D& tex, const Sampler& s, T u, T v, T lambda);
+glm::vec<4, T> sample2D(const Texture2D& tex, const Sampler& s, T u, T v, T lambda,
+                        glm::ivec2 offset = glm::ivec2(0));
 
-/// lambda_base from the derivatives of (s, t) in normalized coordinates.
+/// One lane of textureGather: the component `comp` of the four texels of level 0's linear 2 x 2
+/// footprint at (s, t), in the order (i0, j1), (i1, j1), (i1, j0), (i0, j0), each texel moved by
+/// `offset`; or, with `offsets` (textureGatherOffsets), texel k is (i0, j0) + offsets[k].
+glm::vec4 gatherLane(const Texture2D& tex, const Sampler& s, float sc, float tc, int comp,
+                     glm::ivec2 offset, const glm::ivec2* offsets);
+
+/// lambda_base from the derivatives of (s, t) in normalized coordinates (isotropic).
 template <class T>
 inline T lambdaBase(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy, float width, float height) {
   T dudx = dsdx * T(width), dvdx = dtdx * T(height);
@@ -82,12 +136,58 @@ inline T lambdaBase(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy, float widt
   return log2(rho);
 }
 
+/// The anisotropic footprint of one lookup (Vulkan's "Scale Factor Operation" and its example
+/// anisotropic rule): rho_x, rho_y per screen axis (the sampler's LodApproximation),
+/// eta = min(rho_max / rho_min, maxAnisotropy) (1 for a point footprint, maxAnisotropy for a
+/// line), N = ceil(eta) samples along x when rho_x > rho_y, else along y, and
+/// lambda_base = log2(rho_max / eta) (or / N, AnisotropyLod::sampleCount).
 template <class T>
-inline T biasAndClamp(const Sampler& s, T lambdaBase, float shaderBias) {
+struct AnisoFootprint {
+  T rhoX, rhoY;
+  T eta;
+  T lambdaBase;
+  qint_for<T> samples;    // N, 1..16
+  qbool_for<T> alongX;    // the major axis is screen x
+};
+
+template <class T>
+inline AnisoFootprint<T> anisotropicFootprint(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy,
+                                              float width, float height) {
+  const T dudx = dsdx * T(width), dvdx = dtdx * T(height);
+  const T dudy = dsdy * T(width), dvdy = dtdy * T(height);
+  AnisoFootprint<T> f;
+  if (s.lodApproximation == LodApproximation::exact) {
+    f.rhoX = sqrt(dudx * dudx + dvdx * dvdx);
+    f.rhoY = sqrt(dudy * dudy + dvdy * dvdy);
+  } else {
+    f.rhoX = max(abs(dudx), abs(dvdx));
+    f.rhoY = max(abs(dudy), abs(dvdy));
+  }
+  const T rhoMax = max(f.rhoX, f.rhoY), rhoMin = min(f.rhoX, f.rhoY);
+  // rho_min = 0 gives +inf and eta = maxAnisotropy (a line footprint, as the spec says); NaN
+  // (both zero, or NaN derivatives) gives maxAnisotropy by min's operand order and is then
+  // replaced by 1: a point footprint is isotropic.
+  T eta = min(rhoMax / rhoMin, T(effectiveMaxAnisotropy(s.maxAnisotropy)));
+  eta = select(rhoMax > T(0.0f), eta, T(1.0f));
+  f.eta = eta;
+  const T n = ceil(eta);
+  f.samples = toInt(n);
+  f.alongX = f.rhoX > f.rhoY;
+  f.lambdaBase = log2(rhoMax / (s.anisotropyLod == AnisotropyLod::ratio ? eta : n));
+  return f;
+}
+
+template <class T>
+inline T clampedBias(const Sampler& s, float shaderBias) {
   float bias = s.mipLodBias + shaderBias;
   bias = bias < -kMaxSamplerLodBias ? -kMaxSamplerLodBias
                                     : (bias > kMaxSamplerLodBias ? kMaxSamplerLodBias : bias);
-  T l = lambdaBase + T(bias);
+  return T(bias);
+}
+
+template <class T>
+inline T biasAndClamp(const Sampler& s, T lambdaBase, float shaderBias) {
+  T l = lambdaBase + clampedBias<T>(s, shaderBias);
   // max first, then min: lambda > maxLod gives maxLod even when minLod > maxLod (undefined in
   // the spec; this choice is documented and stable). NaN (zero derivatives give -inf, not NaN)
   // becomes minLod.
@@ -95,14 +195,110 @@ inline T biasAndClamp(const Sampler& s, T lambdaBase, float shaderBias) {
   return min(l, T(s.maxLod));
 }
 
+/// textureQueryLod's pair from lambda_base, for every texture type (GLSL's textureQueryLod and
+/// its ComputeAccessedLod pseudo-code): y = lambda', the biased LOD before the minLod/maxLod
+/// clamp; x = the level accessed: lambda clamped to [minLod, maxLod] and to [0, levels - 1], then
+/// 0 without mipmapping, ceil(d + 0.5) - 1 for nearest mipmapping, d for linear (d snapped as the
+/// lookup snaps it with mipmapPrecisionBits).
+template <class T>
+inline glm::vec<2, T> queryLod(const Sampler& s, T base, int levels) {
+  const T lambdaPrime = base + clampedBias<T>(s, 0.0f);
+  const T lambda = biasAndClamp(s, base, 0.0f);
+  const T d = min(max(lambda, T(0.0f)), T(float(levels - 1)));
+  T level;
+  switch (s.mipmapMode) {
+    case MipmapMode::none: level = T(0.0f); break;
+    case MipmapMode::nearest: level = ceil(d + T(0.5f)) - T(1.0f); break;
+    default: level = snapToBits(d, precisionBits(s.mipmapPrecisionBits)); break;
+  }
+  return glm::vec<2, T>(level, lambdaPrime);
+}
+
+/// An anisotropic lookup from its footprint: the mean of N isotropic lookups (sample2D, with
+/// lambda from the footprint) at P + (i / (N + 1) - 1/2) dP/d(major axis), i = 1..N, summed in
+/// order of i and divided by N. Lanes with N = 1 read P itself. Both lane types run this same
+/// code over sample2D, so they agree to the bit when sample2D does.
+template <class T>
+inline glm::vec<4, T> sample2DAniso(const Texture2D& tex, const Sampler& s, T u, T v, T lambda,
+                                    const AnisoFootprint<T>& f, T dsdx, T dtdx, T dsdy, T dtdy,
+                                    glm::ivec2 offset) {
+  using I = qint_for<T>;
+  int nmax = 1;
+  for (int lane = 0; lane < 4; ++lane) nmax = f.samples[lane] > nmax ? f.samples[lane] : nmax;
+  if (nmax == 1) return sample2D(tex, s, u, v, lambda, offset);
+  const T du = select(f.alongX, dsdx, dsdy), dv = select(f.alongX, dtdx, dtdy);
+  const T nPlus1 = toFloat(f.samples + I(1));
+  const auto single = f.samples == I(1);
+  glm::vec<4, T> acc(T(0.0f));
+  for (int i = 1; i <= nmax; ++i) {
+    const T t = T(float(i)) / nPlus1 - T(0.5f);
+    const T ui = select(single, u, u + t * du), vi = select(single, v, v + t * dv);
+    const glm::vec<4, T> r = sample2D(tex, s, ui, vi, lambda, offset);
+    const auto active = !(I(i) > f.samples);
+    for (int ch = 0; ch < 4; ++ch) acc[ch] = select(active, acc[ch] + r[ch], acc[ch]);
+  }
+  const T n = toFloat(f.samples);
+  return glm::vec<4, T>(acc.x / n, acc.y / n, acc.z / n, acc.w / n);
+}
+
+/// The anisotropic branch of sampleWithDerivatives, kept out of line so that the isotropic
+/// lookup stays small enough to inline into the functor.
+template <class T>
+[[gnu::noinline]] glm::vec<4, T> sampleAnisotropic(const Texture2D& tex, const Sampler& s,
+                                                   const glm::vec<2, T>& uv, T dsdx, T dtdx,
+                                                   T dsdy, T dtdy, float bias, glm::ivec2 offset) {
+  const AnisoFootprint<T> f = anisotropicFootprint(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()),
+                                                   float(tex.height()));
+  return sample2DAniso(tex, s, uv.x, uv.y, biasAndClamp(s, f.lambdaBase, bias), f, dsdx, dtdx,
+                       dsdy, dtdy, offset);
+}
+
+/// A lookup with derivatives (texture, textureGrad): isotropic, or anisotropic when the sampler
+/// asks for it.
+template <class T>
+inline glm::vec<4, T> sampleWithDerivatives(const Texture2D& tex, const Sampler& s,
+                                            const glm::vec<2, T>& uv, T dsdx, T dtdx, T dsdy,
+                                            T dtdy, float bias, glm::ivec2 offset) {
+  if (effectiveMaxAnisotropy(s.maxAnisotropy) > 1.0f) [[unlikely]]
+    return sampleAnisotropic(tex, s, uv, dsdx, dtdx, dsdy, dtdy, bias, offset);
+  const T lambda = biasAndClamp(
+      s, lambdaBase(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()), float(tex.height())), bias);
+  return sample2D(tex, s, uv.x, uv.y, lambda, offset);
+}
+
+/// The implicit derivatives of a quad's (s, t): coarse (one per quad) or fine (per row/column).
+template <class T>
+inline void implicitDerivatives(const Sampler& s, const glm::vec<2, T>& uv, T& dsdx, T& dtdx,
+                                T& dsdy, T& dtdy) {
+  if (s.lodDerivatives == LodDerivatives::perQuad) {
+    dsdx = dFdxCoarse(uv.x), dtdx = dFdxCoarse(uv.y);
+    dsdy = dFdyCoarse(uv.x), dtdy = dFdyCoarse(uv.y);
+  } else {
+    dsdx = dFdxFine(uv.x), dtdx = dFdxFine(uv.y);
+    dsdy = dFdyFine(uv.x), dtdy = dFdyFine(uv.y);
+  }
+}
+
+/// The implicit lambda_base of a quad (anisotropic when the sampler asks for it).
 template <class T>
 inline T implicitLambda(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv) {
-  if (s.lodDerivatives == LodDerivatives::perQuad) {
-    return lambdaBase(s, dFdxCoarse(uv.x), dFdxCoarse(uv.y), dFdyCoarse(uv.x), dFdyCoarse(uv.y),
-                      float(tex.width()), float(tex.height()));
+  T dsdx, dtdx, dsdy, dtdy;
+  implicitDerivatives(s, uv, dsdx, dtdx, dsdy, dtdy);
+  const float w = float(tex.width()), h = float(tex.height());
+  if (effectiveMaxAnisotropy(s.maxAnisotropy) > 1.0f)
+    return anisotropicFootprint(s, dsdx, dtdx, dsdy, dtdy, w, h).lambdaBase;
+  return lambdaBase(s, dsdx, dtdx, dsdy, dtdy, w, h);
+}
+
+template <class T>
+inline glm::vec<4, T> gather(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv,
+                             int comp, glm::ivec2 offset, const glm::ivec2* offsets) {
+  alignas(16) float c[4][4];
+  for (int lane = 0; lane < 4; ++lane) {
+    const glm::vec4 r = gatherLane(tex, s, uv.x[lane], uv.y[lane], comp, offset, offsets);
+    for (int ch = 0; ch < 4; ++ch) c[ch][lane] = r[ch];
   }
-  return lambdaBase(s, dFdxFine(uv.x), dFdxFine(uv.y), dFdyFine(uv.x), dFdyFine(uv.y),
-                    float(tex.width()), float(tex.height()));
+  return glm::vec<4, T>(T::load(c[0]), T::load(c[1]), T::load(c[2]), T::load(c[3]));
 }
 
 }  // namespace detail
@@ -112,12 +308,26 @@ template <class T>
   requires is_quad_lane_v<T>
 inline glm::vec<4, T> texture(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv,
                               float bias = 0.0f) {
-  T lambda = detail::biasAndClamp(s, detail::implicitLambda(tex, s, uv), bias);
-  return detail::sample2D(tex, s, uv.x, uv.y, lambda);
+  T dsdx, dtdx, dsdy, dtdy;
+  detail::implicitDerivatives(s, uv, dsdx, dtdx, dsdy, dtdy);
+  return detail::sampleWithDerivatives(tex, s, uv, dsdx, dtdx, dsdy, dtdy, bias, glm::ivec2(0));
+}
+
+/// textureOffset(sampler2D, P, offset [, bias]): texture() with `offset` added to the integer
+/// texel coordinates of every level read (GLSL requires a constant offset in
+/// [-8, 7], gl_MinProgramTexelOffset..gl_MaxProgramTexelOffset; any value works here).
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> textureOffset(const Texture2D& tex, const Sampler& s,
+                                    const glm::vec<2, T>& uv, glm::ivec2 offset,
+                                    float bias = 0.0f) {
+  T dsdx, dtdx, dsdy, dtdy;
+  detail::implicitDerivatives(s, uv, dsdx, dtdx, dsdy, dtdy);
+  return detail::sampleWithDerivatives(tex, s, uv, dsdx, dtdx, dsdy, dtdy, bias, offset);
 }
 
 /// textureLod(sampler2D, P, lod): explicit level of detail (the sampler's bias still applies,
-/// as in Vulkan).
+/// as in Vulkan). No derivatives, so never anisotropic.
 template <class T>
   requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureLod(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv,
@@ -126,37 +336,42 @@ inline glm::vec<4, T> textureLod(const Texture2D& tex, const Sampler& s, const g
   return detail::sample2D(tex, s, uv.x, uv.y, lambda);
 }
 
+/// textureLodOffset(sampler2D, P, lod, offset).
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> textureLodOffset(const Texture2D& tex, const Sampler& s,
+                                       const glm::vec<2, T>& uv, std::type_identity_t<T> lod,
+                                       glm::ivec2 offset) {
+  return detail::sample2D(tex, s, uv.x, uv.y, detail::biasAndClamp(s, lod, 0.0f), offset);
+}
+
 /// textureGrad(sampler2D, P, dPdx, dPdy): explicit derivatives, per lane.
 template <class T>
   requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureGrad(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv,
                                   const glm::vec<2, T>& dPdx, const glm::vec<2, T>& dPdy) {
-  T base = detail::lambdaBase(s, dPdx.x, dPdx.y, dPdy.x, dPdy.y, float(tex.width()),
-                              float(tex.height()));
-  return detail::sample2D(tex, s, uv.x, uv.y, detail::biasAndClamp(s, base, 0.0f));
+  return detail::sampleWithDerivatives(tex, s, uv, dPdx.x, dPdx.y, dPdy.x, dPdy.y, 0.0f,
+                                       glm::ivec2(0));
+}
+
+/// textureGradOffset(sampler2D, P, dPdx, dPdy, offset).
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> textureGradOffset(const Texture2D& tex, const Sampler& s,
+                                        const glm::vec<2, T>& uv, const glm::vec<2, T>& dPdx,
+                                        const glm::vec<2, T>& dPdy, glm::ivec2 offset) {
+  return detail::sampleWithDerivatives(tex, s, uv, dPdx.x, dPdx.y, dPdy.x, dPdy.y, 0.0f, offset);
 }
 
 /// textureQueryLod: x = the mipmap level that would be accessed (relative to level 0; with
 /// nearest mipmapping the chosen level, with linear the fractional d, with none 0), y = lambda'
-/// (biased, before the min/max LOD clamp), as GLSL defines it.
+/// (biased, before the min/max LOD clamp), as GLSL's textureQueryLod defines it. With
+/// anisotropic filtering, lambda_base is the anisotropic one (log2(rho_max / eta)).
 template <class T>
   requires is_quad_lane_v<T>
 inline glm::vec<2, T> textureQueryLod(const Texture2D& tex, const Sampler& s,
                                       const glm::vec<2, T>& uv) {
-  T base = detail::implicitLambda(tex, s, uv);
-  float bias = s.mipLodBias;
-  bias = bias < -kMaxSamplerLodBias ? -kMaxSamplerLodBias
-                                    : (bias > kMaxSamplerLodBias ? kMaxSamplerLodBias : bias);
-  T lambdaPrime = base + T(bias);
-  T lambda = detail::biasAndClamp(s, base, 0.0f);
-  T d = min(max(lambda, T(0.0f)), T(float(tex.levels() - 1)));
-  T level;
-  switch (s.mipmapMode) {
-    case MipmapMode::none: level = T(0.0f); break;
-    case MipmapMode::nearest: level = ceil(d + T(0.5f)) - T(1.0f); break;
-    default: level = d; break;
-  }
-  return glm::vec<2, T>(level, lambdaPrime);
+  return detail::queryLod(s, detail::implicitLambda(tex, s, uv), tex.levels());
 }
 
 /// texelFetch(sampler2D, P, lod): one texel, no filtering; coordinates outside the level give 0.
@@ -172,6 +387,46 @@ inline glm::vec<4, T> texelFetch(const Texture2D& tex, qint_for<T> x, qint_for<T
     for (int ch = 0; ch < 4; ++ch) c[ch][lane] = t[ch];
   }
   return glm::vec<4, T>(T::load(c[0]), T::load(c[1]), T::load(c[2]), T::load(c[3]));
+}
+
+/// texelFetchOffset(sampler2D, P, lod, offset): texelFetch at P + offset.
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> texelFetchOffset(const Texture2D& tex, qint_for<T> x, qint_for<T> y, int lod,
+                                       glm::ivec2 offset) {
+  return texelFetch<T>(tex, x + qint_for<T>(offset.x), y + qint_for<T>(offset.y), lod);
+}
+
+/// textureGather(sampler2D, P [, comp]): component `comp` (0..3 = R, G, B, A; clamped) of the
+/// four texels that linear filtering of level 0 would read, in the spec's order
+/// (i0, j1), (i1, j1), (i1, j0), (i0, j0) as x, y, z, w. The sampler's address modes and border
+/// colour apply; its filters, LOD and anisotropy do not.
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> textureGather(const Texture2D& tex, const Sampler& s,
+                                    const glm::vec<2, T>& uv, int comp = 0) {
+  return detail::gather(tex, s, uv, comp, glm::ivec2(0), nullptr);
+}
+
+/// textureGatherOffset(sampler2D, P, offset [, comp]): the footprint moved by `offset` texels
+/// (GLSL: [-32, 31], gl_Min/MaxProgramTextureGatherOffset).
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> textureGatherOffset(const Texture2D& tex, const Sampler& s,
+                                          const glm::vec<2, T>& uv, glm::ivec2 offset,
+                                          int comp = 0) {
+  return detail::gather(tex, s, uv, comp, offset, nullptr);
+}
+
+/// textureGatherOffsets(sampler2D, P, offsets[4] [, comp]): texel k is (i0, j0) + offsets[k]
+/// (the spec's ConstOffsets form).
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> textureGatherOffsets(const Texture2D& tex, const Sampler& s,
+                                           const glm::vec<2, T>& uv,
+                                           const std::array<glm::ivec2, 4>& offsets,
+                                           int comp = 0) {
+  return detail::gather(tex, s, uv, comp, glm::ivec2(0), offsets.data());
 }
 
 inline glm::ivec2 textureSize(const Texture2D& tex, int lod) {

@@ -37,9 +37,21 @@ constexpr bool isByteFormat(TexelFormat f) {
          f == TexelFormat::rgba8Srgb;
 }
 
-/// How missing mip levels are made (only used when a texture is created without them).
+/// How missing mip levels are made (only used when a texture is created without them). Every
+/// filter works in linear space (sRGB decoded), builds level i + 1 from level i as stored, and
+/// keeps GL's level sizes max(1, floor(n / 2)); docs/sampling.md describes them.
 enum class MipFilter {
-  box,  // 2x2 average in linear space; for odd sizes the last row/column is dropped (GL's pyramid)
+  /// The default: 2x2 average; for odd sizes the last row/column is dropped (GL's pyramid).
+  box,
+  /// Exact area averaging: each new texel is the mean of the old level over its exact footprint
+  /// (n / m old texels per new one, partial texels weighted by their covered fraction), so odd
+  /// sizes lose nothing and do not shift. Same weights as `box` on even sizes.
+  area,
+  /// Separable Lanczos-3 (windowed sinc, radius 3 new texels = 6 old ones for 2:1) centred on
+  /// each new texel, clamp-to-edge at the borders, weights normalized to sum 1: sharper than box
+  /// with less aliasing. Its negative lobes can ring: byte formats clamp to 0..1, float formats
+  /// keep the values.
+  lanczos3,
 };
 
 /// One mip level's placement in the texture's storage.
@@ -55,10 +67,12 @@ class Texture2D {
 
   /// Creates a texture from tightly packed pixel rows (row 0 first, which becomes t = 0).
   /// `channels` 1..4 of `componentBytes` 1 (u8), 2 (u16 UNORM) or 4 (f32) each; `srgb` marks
-  /// 8-bit colour data as sRGB-encoded. Builds the full mip chain when `mipmaps` is true.
+  /// 8-bit colour data as sRGB-encoded. Builds the full mip chain with `mipFilter` when `mipmaps`
+  /// is true.
   /// Throws std::invalid_argument for sizes outside 1..16384 or a mismatched channel layout.
   static Texture2D fromPixels(int32_t width, int32_t height, int channels, int componentBytes,
-                              const void* data, bool srgb, bool mipmaps = true);
+                              const void* data, bool srgb, bool mipmaps = true,
+                              MipFilter mipFilter = MipFilter::box);
   /// An RGBA8 (or sRGB) texture from explicitly given levels (e.g. a pre-filtered chain): level
   /// i must be max(1, floor(w0 / 2^i)) x max(1, floor(h0 / 2^i)).
   static Texture2D fromLevels(TexelFormat format, const std::vector<std::vector<glm::vec4>>& levels,
@@ -69,9 +83,10 @@ class Texture2D {
   /// 8-bit one with `srgb` is a grey colour image (rgba8Srgb, R = G = B); grey + alpha files are
   /// expanded to RGBA. sRGB applies to 8-bit data only (GPUs have no 16-bit or float sRGB
   /// formats): `srgb` is ignored for wider files. Throws std::runtime_error naming the file.
+  /// (For another mip filter, call generateMipmaps(filter) on the result.)
   static Texture2D load(const std::string& path, bool srgb, bool mipmaps = true);
 
-  /// Replaces levels 1.. by a new chain computed from level 0.
+  /// Replaces levels 1.. by a new chain computed from level 0 with `filter`.
   void generateMipmaps(MipFilter filter = MipFilter::box);
 
   TexelFormat format() const { return format_; }
@@ -100,6 +115,8 @@ class Texture2D {
   std::vector<uint32_t> bytes_;
   std::vector<glm::vec4> floats_;
   void layoutLevels(int32_t width, int32_t height, bool mipmaps);
+  void storeLinear(size_t index, const glm::vec4& linear);
+  void separableLevel(int level, MipFilter filter);
 };
 
 /// Number of levels in a full mip chain of a w x h image.

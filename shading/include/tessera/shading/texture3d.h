@@ -13,7 +13,9 @@
 // ((w001 c001 + w101 c101) + (w011 c011 + w111 c111)). Mipmapping between levels (trilinear in
 // the 2D sense) and the LOD rules are sampler.h's, with the scale factor of three coordinates:
 // rho = max(|(du/dx, dv/dx, dw/dx)|, |(du/dy, dv/dy, dw/dy)|) in texels of level 0 (maxAbs: the
-// largest of the six magnitudes).
+// largest of the six magnitudes). Offsets (textureOffset, textureLodOffset, textureGradOffset,
+// texelFetchOffset) add an ivec3 to the integer texel coordinates; the sampler's precision bits
+// apply as in 2D; maxAnisotropy is ignored (2D only).
 //
 // Both lane types run the same per-lane scalar kernel (texture3d.cpp): identical bits.
 #pragma once
@@ -92,8 +94,10 @@ namespace detail {
 
 /// lambda_base from the derivatives of (s, t, r) in normalized coordinates (one lane).
 float lambdaBase3D(const Sampler& s, glm::vec3 dPdx, glm::vec3 dPdy, glm::vec3 size);
-/// Filters one lookup at normalized (s, t, r) (lambda has the bias and clamps applied).
-glm::vec4 sample3DLane(const Texture3D& tex, const Sampler3D& s, glm::vec3 str, float lambda);
+/// Filters one lookup at normalized (s, t, r) (lambda has the bias and clamps applied); `offset`
+/// is added to the integer texel coordinates (textureOffset and friends).
+glm::vec4 sample3DLane(const Texture3D& tex, const Sampler3D& s, glm::vec3 str, float lambda,
+                       glm::ivec3 offset = glm::ivec3(0));
 
 template <class T>
 inline glm::vec3 lane3(const glm::vec<3, T>& v, int lane) {
@@ -119,10 +123,10 @@ inline T implicitLambda3D(const Texture3D& tex, const Sampler& s, const glm::vec
 
 template <class T>
 inline glm::vec<4, T> sample3D(const Texture3D& tex, const Sampler3D& s, const glm::vec<3, T>& p,
-                               T lambda) {
+                               T lambda, glm::ivec3 offset = glm::ivec3(0)) {
   alignas(16) float c[4][4];
   for (int lane = 0; lane < 4; ++lane) {
-    const glm::vec4 r = sample3DLane(tex, s, lane3(p, lane), lambda[lane]);
+    const glm::vec4 r = sample3DLane(tex, s, lane3(p, lane), lambda[lane], offset);
     for (int ch = 0; ch < 4; ++ch) c[ch][lane] = r[ch];
   }
   return glm::vec<4, T>(T::load(c[0]), T::load(c[1]), T::load(c[2]), T::load(c[3]));
@@ -140,6 +144,36 @@ inline glm::vec<4, T> texture(const Texture3D& tex, const Sampler3D& s, const gl
   const T lambda =
       detail::biasAndClamp(s.sampler, detail::implicitLambda3D(tex, s.sampler, p), bias);
   return detail::sample3D(tex, s, p, lambda);
+}
+
+/// textureOffset(sampler3D, P, offset [, bias]): `offset` added to the integer texel coordinates
+/// of every level read (docs/sampling.md, Offsets).
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> textureOffset(const Texture3D& tex, const Sampler3D& s,
+                                    const glm::vec<3, T>& p, glm::ivec3 offset, float bias = 0.0f) {
+  const T lambda =
+      detail::biasAndClamp(s.sampler, detail::implicitLambda3D(tex, s.sampler, p), bias);
+  return detail::sample3D(tex, s, p, lambda, offset);
+}
+
+/// textureLodOffset(sampler3D, P, lod, offset).
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> textureLodOffset(const Texture3D& tex, const Sampler3D& s,
+                                       const glm::vec<3, T>& p, std::type_identity_t<T> lod,
+                                       glm::ivec3 offset) {
+  return detail::sample3D(tex, s, p, detail::biasAndClamp(s.sampler, lod, 0.0f), offset);
+}
+
+/// textureGradOffset(sampler3D, P, dPdx, dPdy, offset).
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> textureGradOffset(const Texture3D& tex, const Sampler3D& s,
+                                        const glm::vec<3, T>& p, const glm::vec<3, T>& dPdx,
+                                        const glm::vec<3, T>& dPdy, glm::ivec3 offset) {
+  const T base = detail::lambdaBase3DLanes(tex, s.sampler, dPdx, dPdy);
+  return detail::sample3D(tex, s, p, detail::biasAndClamp(s.sampler, base, 0.0f), offset);
 }
 
 /// textureLod(sampler3D, P, lod).
@@ -164,20 +198,7 @@ template <class T>
   requires is_quad_lane_v<T>
 inline glm::vec<2, T> textureQueryLod(const Texture3D& tex, const Sampler3D& s,
                                       const glm::vec<3, T>& p) {
-  const Sampler& sm = s.sampler;
-  const T base = detail::implicitLambda3D(tex, sm, p);
-  float bias = sm.mipLodBias;
-  bias = bias < -kMaxSamplerLodBias ? -kMaxSamplerLodBias
-                                    : (bias > kMaxSamplerLodBias ? kMaxSamplerLodBias : bias);
-  const T lambda = detail::biasAndClamp(sm, base, 0.0f);
-  const T d = min(max(lambda, T(0.0f)), T(float(tex.levels() - 1)));
-  T level;
-  switch (sm.mipmapMode) {
-    case MipmapMode::none: level = T(0.0f); break;
-    case MipmapMode::nearest: level = ceil(d + T(0.5f)) - T(1.0f); break;
-    default: level = d; break;
-  }
-  return glm::vec<2, T>(level, base + T(bias));
+  return detail::queryLod(s.sampler, detail::implicitLambda3D(tex, s.sampler, p), tex.levels());
 }
 
 /// texelFetch(sampler3D, P, lod): one texel, no filtering; coordinates outside the level (or a
@@ -195,6 +216,15 @@ inline glm::vec<4, T> texelFetch(const Texture3D& tex, qint_for<T> x, qint_for<T
     for (int ch = 0; ch < 4; ++ch) c[ch][lane] = t[ch];
   }
   return glm::vec<4, T>(T::load(c[0]), T::load(c[1]), T::load(c[2]), T::load(c[3]));
+}
+
+/// texelFetchOffset(sampler3D, P, lod, offset): texelFetch at P + offset.
+template <class T>
+  requires is_quad_lane_v<T>
+inline glm::vec<4, T> texelFetchOffset(const Texture3D& tex, qint_for<T> x, qint_for<T> y,
+                                       qint_for<T> z, int lod, glm::ivec3 offset) {
+  using I = qint_for<T>;
+  return texelFetch<T>(tex, x + I(offset.x), y + I(offset.y), z + I(offset.z), lod);
 }
 
 inline glm::ivec3 textureSize(const Texture3D& tex, int lod) {

@@ -180,19 +180,7 @@ inline glm::vec<4, T> sampleCube(const TextureCube& tex, const CubeSampler& s,
 /// the 2D textureQueryLod in sampler.h).
 template <class T>
 inline glm::vec<2, T> queryLodFromBase(const Sampler& s, T base, int levels) {
-  float bias = s.mipLodBias;
-  bias = bias < -kMaxSamplerLodBias ? -kMaxSamplerLodBias
-                                    : (bias > kMaxSamplerLodBias ? kMaxSamplerLodBias : bias);
-  const T lambdaPrime = base + T(bias);
-  const T lambda = biasAndClamp(s, base, 0.0f);
-  const T d = min(max(lambda, T(0.0f)), T(float(levels - 1)));
-  T level;
-  switch (s.mipmapMode) {
-    case MipmapMode::none: level = T(0.0f); break;
-    case MipmapMode::nearest: level = ceil(d + T(0.5f)) - T(1.0f); break;
-    default: level = d; break;
-  }
-  return glm::vec<2, T>(level, lambdaPrime);
+  return queryLod(s, base, levels);
 }
 
 }  // namespace detail
