@@ -38,7 +38,8 @@ struct Canvas {
   std::vector<glm::vec4> col;
   void tri(glm::vec2 a, glm::vec2 b, glm::vec2 c, glm::vec4 colour) {
     for (glm::vec2 p : {a, b, c}) {
-      pos.push_back(glm::vec4(p.x / float(w) * 2.0f - 1.0f, p.y / float(h) * 2.0f - 1.0f, 0.5f, 1.0f));
+      pos.push_back(
+          glm::vec4(p.x / float(w) * 2.0f - 1.0f, p.y / float(h) * 2.0f - 1.0f, 0.5f, 1.0f));
       col.push_back(colour);
     }
   }
@@ -56,11 +57,12 @@ struct Canvas {
     const int k = 12;
     for (int i = 0; i < k; ++i) {
       // cos/sin of multiples of 30 degrees, written out (no libm needed for a figure either)
-      static const float cs[13][2] = {{1, 0},       {0.866f, 0.5f},  {0.5f, 0.866f},  {0, 1},
-                                      {-0.5f, 0.866f}, {-0.866f, 0.5f}, {-1, 0},     {-0.866f, -0.5f},
-                                      {-0.5f, -0.866f}, {0, -1},        {0.5f, -0.866f}, {0.866f, -0.5f},
-                                      {1, 0}};
-      tri(p, p + r * glm::vec2(cs[i][0], cs[i][1]), p + r * glm::vec2(cs[i + 1][0], cs[i + 1][1]), c);
+      static const float cs[13][2] = {
+          {1, 0},  {0.866f, 0.5f},   {0.5f, 0.866f},   {0, 1},  {-0.5f, 0.866f}, {-0.866f, 0.5f},
+          {-1, 0}, {-0.866f, -0.5f}, {-0.5f, -0.866f}, {0, -1}, {0.5f, -0.866f}, {0.866f, -0.5f},
+          {1, 0}};
+      tri(p, p + r * glm::vec2(cs[i][0], cs[i][1]), p + r * glm::vec2(cs[i + 1][0], cs[i + 1][1]),
+          c);
     }
   }
   void save(const std::string& path) const {
@@ -160,7 +162,8 @@ void coverageFigure(const std::string& dir) {
   for (int k = 0; k < 3; ++k) sv[k] = glm::round(v[k] * 256.0f) / 256.0f * s;
   for (int k = 0; k < 3; ++k) cv.line(sv[k], sv[(k + 1) % 3], 2.5f, kEdge);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) cv.dot({(x + 0.5f) * s, (y + 0.5f) * s}, 2.5f, glm::vec4(0.1f, 0.1f, 0.1f, 1));
+    for (int x = 0; x < w; ++x)
+      cv.dot({(x + 0.5f) * s, (y + 0.5f) * s}, 2.5f, glm::vec4(0.1f, 0.1f, 0.1f, 1));
   for (int k = 0; k < 3; ++k) cv.dot(sv[k], 6.0f, kEdge);
   cv.save(dir + "/coverage.png");
 }
@@ -174,8 +177,10 @@ void quadFigure(const std::string& dir) {
   Canvas cv{int(w * s), int(h * s), {}, {}};
   drawCells(cv, e, s);
   // Quad outlines every 2 pixels.
-  for (int x = 0; x <= w; x += 2) cv.rect(x * s - 1.5f, 0, x * s + 1.5f, h * s, glm::vec4(0.2f, 0.2f, 0.2f, 1));
-  for (int y = 0; y <= h; y += 2) cv.rect(0, y * s - 1.5f, w * s, y * s + 1.5f, glm::vec4(0.2f, 0.2f, 0.2f, 1));
+  for (int x = 0; x <= w; x += 2)
+    cv.rect(x * s - 1.5f, 0, x * s + 1.5f, h * s, glm::vec4(0.2f, 0.2f, 0.2f, 1));
+  for (int y = 0; y <= h; y += 2)
+    cv.rect(0, y * s - 1.5f, w * s, y * s + 1.5f, glm::vec4(0.2f, 0.2f, 0.2f, 1));
   glm::vec2 sv[3];
   for (int k = 0; k < 3; ++k) sv[k] = glm::round(v[k] * 256.0f) / 256.0f * s;
   for (int k = 0; k < 3; ++k) cv.line(sv[k], sv[(k + 1) % 3], 2.5f, kEdge);
@@ -196,7 +201,8 @@ void tileFigure(const std::string& dir) {
   for (int i = 0; i < 24; ++i) {
     glm::vec2 c(rnd() * w, rnd() * h);
     float r = 10.0f + 50.0f * rnd();
-    for (int k = 0; k < 3; ++k) tris.push_back(c + glm::vec2((rnd() - 0.5f) * 2 * r, (rnd() - 0.5f) * 2 * r));
+    for (int k = 0; k < 3; ++k)
+      tris.push_back(c + glm::vec2((rnd() - 0.5f) * 2 * r, (rnd() - 0.5f) * 2 * r));
   }
   std::vector<int> count(size_t(tx * ty), 0);
   for (size_t t = 0; t < tris.size(); t += 3) {
@@ -217,8 +223,10 @@ void tileFigure(const std::string& dir) {
     }
   for (size_t t = 0; t < tris.size(); t += 3)
     cv.tri(tris[t] * s, tris[t + 1] * s, tris[t + 2] * s, glm::vec4(0.25f, 0.45f, 0.85f, 0.55f));
-  for (int x = 0; x <= tx; ++x) cv.rect(x * tile * s - 1.5f, 0, x * tile * s + 1.5f, h * s, glm::vec4(0.2f, 0.2f, 0.2f, 1));
-  for (int y = 0; y <= ty; ++y) cv.rect(0, y * tile * s - 1.5f, w * s, y * tile * s + 1.5f, glm::vec4(0.2f, 0.2f, 0.2f, 1));
+  for (int x = 0; x <= tx; ++x)
+    cv.rect(x * tile * s - 1.5f, 0, x * tile * s + 1.5f, h * s, glm::vec4(0.2f, 0.2f, 0.2f, 1));
+  for (int y = 0; y <= ty; ++y)
+    cv.rect(0, y * tile * s - 1.5f, w * s, y * tile * s + 1.5f, glm::vec4(0.2f, 0.2f, 0.2f, 1));
   cv.save(dir + "/tiles.png");
 }
 

@@ -15,10 +15,18 @@ void assembleTriangles(Topology topology, ProvokingVertex provoking, IndexType i
   auto index = [&](uint32_t i) -> uint32_t {
     uint32_t v;
     switch (indexType) {
-      case IndexType::u8: v = static_cast<const uint8_t*>(indices)[i]; break;
-      case IndexType::u16: v = static_cast<const uint16_t*>(indices)[i]; break;
-      case IndexType::u32: v = static_cast<const uint32_t*>(indices)[i]; break;
-      default: v = i; break;
+      case IndexType::u8:
+        v = static_cast<const uint8_t*>(indices)[i];
+        break;
+      case IndexType::u16:
+        v = static_cast<const uint16_t*>(indices)[i];
+        break;
+      case IndexType::u32:
+        v = static_cast<const uint32_t*>(indices)[i];
+        break;
+      default:
+        v = i;
+        break;
     }
     if (v >= vertexCount) {
       throw std::invalid_argument("index " + std::to_string(i) + " is " + std::to_string(v) +
@@ -145,10 +153,14 @@ void classifyVertices(const AssemblyParams& params, const VertexStageOutput& ver
 }
 
 void assembleChunk(const AssemblyParams& params, const VertexStageOutput& vertices,
-                   const VertexClipData& clip, uint32_t first, uint32_t count,
-                   const TileGrid& grid, SetupChunk& out) {
+                   const VertexClipData& clip, uint32_t first, uint32_t count, const TileGrid& grid,
+                   SetupChunk& out) {
   const uint32_t stride = vertices.stride;
-  ChunkBuilder b{params, vertices, grid, out, stride,
+  ChunkBuilder b{params,
+                 vertices,
+                 grid,
+                 out,
+                 stride,
                  std::find(params.interpolation.begin(), params.interpolation.end(),
                            Interpolation::flat) != params.interpolation.end()};
   out.triangles.clear();
@@ -212,7 +224,8 @@ void assembleChunk(const AssemblyParams& params, const VertexStageOutput& vertic
     int32_t tx0, ty0, tx1, ty1;
     tileRange(out.triangles[i], tx0, ty0, tx1, ty1);
     for (int32_t ty = ty0; ty <= ty1; ++ty)
-      for (int32_t tx = tx0; tx <= tx1; ++tx) out.binItems[fill[size_t(ty * grid.tilesX + tx)]++] = i;
+      for (int32_t tx = tx0; tx <= tx1; ++tx)
+        out.binItems[fill[size_t(ty * grid.tilesX + tx)]++] = i;
   }
 }
 

@@ -43,7 +43,8 @@ ClipVertex intersect(const ClipVertex& in, float din, const ClipVertex& out, flo
                          in.position.z + t * (out.position.z - in.position.z),
                          in.position.w + t * (out.position.w - in.position.w));
   float* v = scratch;
-  for (uint32_t k = 0; k < stride; ++k) v[k] = in.varyings[k] + t * (out.varyings[k] - in.varyings[k]);
+  for (uint32_t k = 0; k < stride; ++k)
+    v[k] = in.varyings[k] + t * (out.varyings[k] - in.varyings[k]);
   scratch += stride;
   r.varyings = v;
   return r;

@@ -8,7 +8,8 @@ namespace tessera::detail {
 
 DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride) {
   const PipelineState& st = call.state;
-  if (!fb.color && !fb.depth) throw std::invalid_argument("draw: the framebuffer has no attachment");
+  if (!fb.color && !fb.depth)
+    throw std::invalid_argument("draw: the framebuffer has no attachment");
   int32_t w = fb.color ? fb.color->width() : fb.depth->width();
   int32_t h = fb.color ? fb.color->height() : fb.depth->height();
   if (fb.color && fb.depth && (fb.depth->width() != w || fb.depth->height() != h)) {

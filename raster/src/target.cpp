@@ -2,13 +2,13 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 #include "tessera/raster/output_merger.h"
 #include "tessera/raster/threading.h"
@@ -32,10 +32,14 @@ void checkSize(int32_t w, int32_t h, const char* what) {
 
 const char* formatName(Format f) {
   switch (f) {
-    case Format::rgba8Unorm: return "rgba8Unorm";
-    case Format::rgba8Srgb: return "rgba8Srgb";
-    case Format::rgba16Float: return "rgba16Float";
-    case Format::rgba32Float: return "rgba32Float";
+    case Format::rgba8Unorm:
+      return "rgba8Unorm";
+    case Format::rgba8Srgb:
+      return "rgba8Srgb";
+    case Format::rgba16Float:
+      return "rgba16Float";
+    case Format::rgba32Float:
+      return "rgba32Float";
   }
   return "?";
 }
@@ -119,7 +123,8 @@ void writeImage(const ColorTarget& target, const std::string& path) {
   // The file gets the target's own precision where the format allows it. Radiance HDR holds RGB
   // only: alpha is dropped there.
   std::string ext = out.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   const int channels = ext == ".hdr" ? 3 : 4;
   // 8-bit data in a float file format becomes floats (c / 255), not 8-bit EXR channels.
   const bool floatFile = ext == ".exr" || ext == ".hdr";

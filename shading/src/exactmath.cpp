@@ -15,7 +15,7 @@ void split(double x, double& m, int& e) {
   uint64_t bits = std::bit_cast<uint64_t>(x);
   int exponent = int((bits >> 52) & 0x7ff);
   int bias = 0;
-  if (exponent == 0) {  // subnormal: scale into the normal range first (exact)
+  if (exponent == 0) {         // subnormal: scale into the normal range first (exact)
     x *= 18014398509481984.0;  // 2^54
     bits = std::bit_cast<uint64_t>(x);
     exponent = int((bits >> 52) & 0x7ff);
@@ -106,10 +106,14 @@ double sin(double x) {
   if (!(x - x == 0.0)) return std::numeric_limits<double>::quiet_NaN();  // inf or NaN
   double r;
   switch (reduce(x, r)) {
-    case 0: return sinKernel(r);
-    case 1: return cosKernel(r);
-    case 2: return -sinKernel(r);
-    default: return -cosKernel(r);
+    case 0:
+      return sinKernel(r);
+    case 1:
+      return cosKernel(r);
+    case 2:
+      return -sinKernel(r);
+    default:
+      return -cosKernel(r);
   }
 }
 
@@ -117,10 +121,14 @@ double cos(double x) {
   if (!(x - x == 0.0)) return std::numeric_limits<double>::quiet_NaN();
   double r;
   switch (reduce(x, r)) {
-    case 0: return cosKernel(r);
-    case 1: return -sinKernel(r);
-    case 2: return -cosKernel(r);
-    default: return sinKernel(r);
+    case 0:
+      return cosKernel(r);
+    case 1:
+      return -sinKernel(r);
+    case 2:
+      return -cosKernel(r);
+    default:
+      return sinKernel(r);
   }
 }
 

@@ -48,7 +48,8 @@ Texture2D Texture2D::load(const std::string& path, bool srgb, bool mipmaps) {
     for (size_t i = 0; i < n; ++i) {
       for (int c = 0; c < 4; ++c) {
         size_t from = (c < 3 ? 0 : 1);
-        const uint8_t* src = pixels.data() + (i * size_t(channels) + (channels == 2 ? from : 0)) * size_t(bytes);
+        const uint8_t* src =
+            pixels.data() + (i * size_t(channels) + (channels == 2 ? from : 0)) * size_t(bytes);
         uint8_t* dst = rgba.data() + (i * 4 + size_t(c)) * size_t(bytes);
         if (c == 3 && channels == 1) {
           for (int b = 0; b < bytes; ++b) dst[b] = 0xff;

@@ -51,11 +51,11 @@ glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, const glm::vec4&
   const float fu = std::floor(up), fv = std::floor(vp);
   const float a = up - fu, b = vp - fv;
   const int32_t i0 = toTexelInt(fu) + off.x, j0 = toTexelInt(fv) + off.y;
-  const int32_t iw0 = wrap(s.addressModeU, i0, lv.width), iw1 = wrap(s.addressModeU, i0 + 1, lv.width);
-  const int32_t jw0 = wrap(s.addressModeV, j0, lv.height), jw1 = wrap(s.addressModeV, j0 + 1, lv.height);
-  auto fetch = [&](int32_t i, int32_t j) {
-    return (i < 0 || j < 0) ? border : decode(lv, i, j);
-  };
+  const int32_t iw0 = wrap(s.addressModeU, i0, lv.width),
+                iw1 = wrap(s.addressModeU, i0 + 1, lv.width);
+  const int32_t jw0 = wrap(s.addressModeV, j0, lv.height),
+                jw1 = wrap(s.addressModeV, j0 + 1, lv.height);
+  auto fetch = [&](int32_t i, int32_t j) { return (i < 0 || j < 0) ? border : decode(lv, i, j); };
   const glm::vec4 c00 = fetch(iw0, jw0), c10 = fetch(iw1, jw0);
   const glm::vec4 c01 = fetch(iw0, jw1), c11 = fetch(iw1, jw1);
   // Vulkan's weights: (1-a)(1-b), a(1-b), (1-a)b, ab; summed in pairs.
@@ -82,7 +82,8 @@ glm::vec4 sampleRef(const Texture2D& tex, const Sampler& s, float u, float v, fl
   return r;
 }
 
-// --- The SSE2 path --------------------------------------------------------------------------------
+// --- The SSE2 path
+// --------------------------------------------------------------------------------
 
 // Bilinear filtering of four lanes on one UNORM8 (non-sRGB) level, wrap modes other than
 // clampToBorder, in structure-of-arrays form: the result's channel c holds the four lanes'
@@ -94,7 +95,8 @@ glm::vec<4, simd::qfloat> bilinearBytesSse(const LevelView& lv, const Sampler& s
   using simd::qint;
   const int snapBits = precisionBits(s.subTexelPrecisionBits);
   const bool pot = (lv.width & (lv.width - 1)) == 0 && (lv.height & (lv.height - 1)) == 0;
-  const bool repeat = s.addressModeU == AddressMode::repeat && s.addressModeV == AddressMode::repeat;
+  const bool repeat =
+      s.addressModeU == AddressMode::repeat && s.addressModeV == AddressMode::repeat;
   if (pot && repeat && gAvx2.load(std::memory_order_relaxed)) {
     int shift = 0;
     while ((1 << shift) < lv.width) ++shift;
@@ -159,8 +161,7 @@ glm::vec<4, simd::qfloat> bilinearBytesSse(const LevelView& lv, const Sampler& s
 }
 
 template <class T>
-glm::vec<4, T> perLane(const Texture2D& tex, const Sampler& s, T u, T v, T lambda,
-                       glm::ivec2 off) {
+glm::vec<4, T> perLane(const Texture2D& tex, const Sampler& s, T u, T v, T lambda, glm::ivec2 off) {
   alignas(16) float c[4][4];
   for (int lane = 0; lane < 4; ++lane) {
     glm::vec4 r = sampleRef(tex, s, u[lane], v[lane], lambda[lane], off);
@@ -191,8 +192,8 @@ glm::vec<4, simd::qfloat> sample2D(const Texture2D& tex, const Sampler& s, simd:
   const float l0 = lambda[0];
   const bool uniform = all(lambda == simd::qfloat(l0));
   const bool fastFormat = isByteFormat(tex.format()) && !tex.srgb();
-  const bool noBorder = s.addressModeU != AddressMode::clampToBorder &&
-                        s.addressModeV != AddressMode::clampToBorder;
+  const bool noBorder =
+      s.addressModeU != AddressMode::clampToBorder && s.addressModeV != AddressMode::clampToBorder;
   if (!uniform || !fastFormat || !noBorder) return perLane(tex, s, u, v, lambda, offset);
   LevelChoice c = chooseLevels(tex.levels(), s, l0);
   if (c.filter != Filter::linear) return perLane(tex, s, u, v, lambda, offset);
@@ -218,7 +219,8 @@ glm::vec<4, simd::qfloat> sample2D(const Texture2D& tex, const Sampler& s, simd:
   return {r.x / div, r.y / div, r.z / div, r.w / div};
 }
 
-// --- textureGather --------------------------------------------------------------------------------
+// --- textureGather
+// --------------------------------------------------------------------------------
 
 glm::vec4 gatherLane(const Texture2D& tex, const Sampler& s, float sc, float tc, int comp,
                      glm::ivec2 offset, const glm::ivec2* offsets) {

@@ -51,10 +51,10 @@ inline void bilinearKernel(const uint32_t* texels, int32_t width, int32_t height
   // Integer coordinates, clamped as the reference clamps them (NaN -> -2^30 by the operand order
   // of max/min, which the reference's toTexelInt mirrors... and any value wraps the same way).
   const __m128 lim = _mm_set1_ps(1073741824.0f), nlim = _mm_set1_ps(-1073741824.0f);
-  const __m128i i0 = _mm_add_epi32(_mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(fu, nlim), lim)),
-                                   _mm_set1_epi32(offX));
-  const __m128i j0 = _mm_add_epi32(_mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(fv, nlim), lim)),
-                                   _mm_set1_epi32(offY));
+  const __m128i i0 =
+      _mm_add_epi32(_mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(fu, nlim), lim)), _mm_set1_epi32(offX));
+  const __m128i j0 =
+      _mm_add_epi32(_mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(fv, nlim), lim)), _mm_set1_epi32(offY));
   const __m128i mx = _mm_set1_epi32(width - 1), my = _mm_set1_epi32(height - 1);
   const __m128i one_i = _mm_set1_epi32(1);
   const __m128i x0 = _mm_and_si128(i0, mx), x1 = _mm_and_si128(_mm_add_epi32(i0, one_i), mx);
@@ -122,7 +122,8 @@ void trilinearPotRepeatAvx2(const uint32_t* texels, const int32_t offset[2], con
   const __m256i sh = _mm256_set_m128i(_mm_set1_epi32(shift[1]), _mm_set1_epi32(shift[0]));
   const __m256i base = _mm256_set_m128i(_mm_set1_epi32(offset[1]), _mm_set1_epi32(offset[0]));
   const __m256i one_i = _mm256_set1_epi32(1);
-  const __m256i x0 = _mm256_and_si256(i0, mx), x1 = _mm256_and_si256(_mm256_add_epi32(i0, one_i), mx);
+  const __m256i x0 = _mm256_and_si256(i0, mx),
+                x1 = _mm256_and_si256(_mm256_add_epi32(i0, one_i), mx);
   const __m256i r0 = _mm256_add_epi32(base, _mm256_sllv_epi32(_mm256_and_si256(j0, my), sh));
   const __m256i r1 = _mm256_add_epi32(
       base, _mm256_sllv_epi32(_mm256_and_si256(_mm256_add_epi32(j0, one_i), my), sh));

@@ -25,11 +25,14 @@ inline int32_t positiveMod(int32_t a, int32_t n) {
 /// border colour".
 inline int32_t wrap(AddressMode m, int32_t i, int32_t size) {
   switch (m) {
-    case AddressMode::repeat: return positiveMod(i, size);
+    case AddressMode::repeat:
+      return positiveMod(i, size);
     case AddressMode::mirroredRepeat:
       return (size - 1) - mirrorIndex(positiveMod(i, 2 * size) - size);
-    case AddressMode::clampToEdge: return i < 0 ? 0 : (i >= size ? size - 1 : i);
-    case AddressMode::clampToBorder: return (i < 0 || i >= size) ? -1 : i;
+    case AddressMode::clampToEdge:
+      return i < 0 ? 0 : (i >= size ? size - 1 : i);
+    case AddressMode::clampToBorder:
+      return (i < 0 || i >= size) ? -1 : i;
     case AddressMode::mirrorClampToEdge: {
       int32_t r = mirrorIndex(i);
       return r >= size ? size - 1 : r;

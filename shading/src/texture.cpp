@@ -13,16 +13,26 @@ namespace tessera {
 
 const char* texelFormatName(TexelFormat f) {
   switch (f) {
-    case TexelFormat::r8: return "r8";
-    case TexelFormat::rg8: return "rg8";
-    case TexelFormat::rgba8: return "rgba8";
-    case TexelFormat::rgba8Srgb: return "rgba8Srgb";
-    case TexelFormat::r16: return "r16";
-    case TexelFormat::rgba16: return "rgba16";
-    case TexelFormat::r16f: return "r16f";
-    case TexelFormat::rgba16f: return "rgba16f";
-    case TexelFormat::r32f: return "r32f";
-    case TexelFormat::rgba32f: return "rgba32f";
+    case TexelFormat::r8:
+      return "r8";
+    case TexelFormat::rg8:
+      return "rg8";
+    case TexelFormat::rgba8:
+      return "rgba8";
+    case TexelFormat::rgba8Srgb:
+      return "rgba8Srgb";
+    case TexelFormat::r16:
+      return "r16";
+    case TexelFormat::rgba16:
+      return "rgba16";
+    case TexelFormat::r16f:
+      return "r16f";
+    case TexelFormat::rgba16f:
+      return "rgba16f";
+    case TexelFormat::r32f:
+      return "r32f";
+    case TexelFormat::rgba32f:
+      return "rgba32f";
   }
   return "?";
 }
@@ -94,10 +104,13 @@ Texture2D Texture2D::fromPixels(int32_t width, int32_t height, int channels, int
       for (int ch = 0; ch < channels; ++ch) {
         if (componentBytes == 2) {
           uint16_t v;
-          std::memcpy(&v, static_cast<const uint8_t*>(data) + (i * size_t(channels) + size_t(ch)) * 2, 2);
+          std::memcpy(
+              &v, static_cast<const uint8_t*>(data) + (i * size_t(channels) + size_t(ch)) * 2, 2);
           c[ch] = float(v) / 65535.0f;
         } else {
-          std::memcpy(&c[ch], static_cast<const uint8_t*>(data) + (i * size_t(channels) + size_t(ch)) * 4, 4);
+          std::memcpy(&c[ch],
+                      static_cast<const uint8_t*>(data) + (i * size_t(channels) + size_t(ch)) * 4,
+                      4);
         }
       }
       t.floats_[i] = glm::vec4(c[0], c[1], c[2], c[3]);
@@ -126,9 +139,10 @@ Texture2D Texture2D::fromLevels(TexelFormat format,
       if (isByteFormat(format)) {
         bool srgb = format == TexelFormat::rgba8Srgb;
         uint8_t ch[4];
-        for (int k = 0; k < 4; ++k) ch[k] = (srgb && k < 3) ? linearToSrgb8(c[k]) : floatToUnorm8(c[k]);
-        t.bytes_[m.offset + i] = uint32_t(ch[0]) | uint32_t(ch[1]) << 8 | uint32_t(ch[2]) << 16 |
-                                 uint32_t(ch[3]) << 24;
+        for (int k = 0; k < 4; ++k)
+          ch[k] = (srgb && k < 3) ? linearToSrgb8(c[k]) : floatToUnorm8(c[k]);
+        t.bytes_[m.offset + i] =
+            uint32_t(ch[0]) | uint32_t(ch[1]) << 8 | uint32_t(ch[2]) << 16 | uint32_t(ch[3]) << 24;
       } else {
         t.floats_[m.offset + i] = c;
       }

@@ -51,8 +51,8 @@ void Texture3D::store(size_t index, const glm::vec4& c) {
     const bool srgb = format_ == TexelFormat::rgba8Srgb;
     uint8_t ch[4];
     for (int k = 0; k < 4; ++k) ch[k] = (srgb && k < 3) ? linearToSrgb8(c[k]) : floatToUnorm8(c[k]);
-    bytes_[index] = uint32_t(ch[0]) | uint32_t(ch[1]) << 8 | uint32_t(ch[2]) << 16 |
-                    uint32_t(ch[3]) << 24;
+    bytes_[index] =
+        uint32_t(ch[0]) | uint32_t(ch[1]) << 8 | uint32_t(ch[2]) << 16 | uint32_t(ch[3]) << 24;
   } else {
     floats_[index] = c;
   }
@@ -113,8 +113,7 @@ Texture3D Texture3D::fromLevels(TexelFormat format,
   t.layout(width, height, depth, levels.size() > 1);
   if (levels.empty() || levels.size() > t.levels_.size())
     throw std::invalid_argument("3D texture: " + std::to_string(levels.size()) +
-                                " levels given, the chain has " +
-                                std::to_string(t.levels_.size()));
+                                " levels given, the chain has " + std::to_string(t.levels_.size()));
   t.levels_.resize(levels.size());
   for (size_t l = 0; l < levels.size(); ++l) {
     const MipLevel3D& m = t.levels_[l];
@@ -144,11 +143,15 @@ void Texture3D::generateMipmaps() {
   const size_t n0 = size_t(base.width) * size_t(base.height) * size_t(base.depth);
   std::vector<uint32_t> base8;
   std::vector<glm::vec4> baseF;
-  if (isByteFormat(format_)) base8.assign(bytes_.begin(), bytes_.begin() + ptrdiff_t(n0));
-  else baseF.assign(floats_.begin(), floats_.begin() + ptrdiff_t(n0));
+  if (isByteFormat(format_))
+    base8.assign(bytes_.begin(), bytes_.begin() + ptrdiff_t(n0));
+  else
+    baseF.assign(floats_.begin(), floats_.begin() + ptrdiff_t(n0));
   layout(base.width, base.height, base.depth, true);
-  if (isByteFormat(format_)) std::copy(base8.begin(), base8.end(), bytes_.begin());
-  else std::copy(baseF.begin(), baseF.end(), floats_.begin());
+  if (isByteFormat(format_))
+    std::copy(base8.begin(), base8.end(), bytes_.begin());
+  else
+    std::copy(baseF.begin(), baseF.end(), floats_.begin());
   for (size_t l = 1; l < levels_.size(); ++l) {
     const MipLevel3D& src = levels_[l - 1];
     const MipLevel3D& dst = levels_[l];
@@ -156,9 +159,12 @@ void Texture3D::generateMipmaps() {
     for (int32_t z = 0; z < dst.depth; ++z)
       for (int32_t y = 0; y < dst.height; ++y)
         for (int32_t x = 0; x < dst.width; ++x) {
-          const int32_t x0 = std::min(2 * x, src.width - 1), x1 = std::min(2 * x + 1, src.width - 1);
-          const int32_t y0 = std::min(2 * y, src.height - 1), y1 = std::min(2 * y + 1, src.height - 1);
-          const int32_t z0 = std::min(2 * z, src.depth - 1), z1 = std::min(2 * z + 1, src.depth - 1);
+          const int32_t x0 = std::min(2 * x, src.width - 1),
+                        x1 = std::min(2 * x + 1, src.width - 1);
+          const int32_t y0 = std::min(2 * y, src.height - 1),
+                        y1 = std::min(2 * y + 1, src.height - 1);
+          const int32_t z0 = std::min(2 * z, src.depth - 1),
+                        z1 = std::min(2 * z + 1, src.depth - 1);
           glm::vec4 s = ((texel(sl, x0, y0, z0) + texel(sl, x1, y0, z0)) +
                          (texel(sl, x0, y1, z0) + texel(sl, x1, y1, z0))) +
                         ((texel(sl, x0, y0, z1) + texel(sl, x1, y0, z1)) +
@@ -217,10 +223,12 @@ glm::vec4 sampleLevel3D(const LevelView& lv, const Sampler3D& s3, const glm::vec
   const float a = up - fu, b = vp - fv, g = wp - fw;
   const int32_t i0 = toTexelInt(fu) + off.x, j0 = toTexelInt(fv) + off.y,
                 k0 = toTexelInt(fw) + off.z;
-  const int32_t is[2] = {wrap(s.addressModeU, i0, lv.width), wrap(s.addressModeU, i0 + 1, lv.width)};
+  const int32_t is[2] = {wrap(s.addressModeU, i0, lv.width),
+                         wrap(s.addressModeU, i0 + 1, lv.width)};
   const int32_t js[2] = {wrap(s.addressModeV, j0, lv.height),
                          wrap(s.addressModeV, j0 + 1, lv.height)};
-  const int32_t ks[2] = {wrap(s3.addressModeW, k0, lv.depth), wrap(s3.addressModeW, k0 + 1, lv.depth)};
+  const int32_t ks[2] = {wrap(s3.addressModeW, k0, lv.depth),
+                         wrap(s3.addressModeW, k0 + 1, lv.depth)};
   const float wa[2] = {1.0f - a, a}, wb[2] = {1.0f - b, b}, wg[2] = {1.0f - g, g};
   glm::vec4 c[8];
   float wt[8];

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "tessera/shading/color.h"
 #include "sampling_common.h"
+#include "tessera/shading/color.h"
 
 namespace tessera {
 
@@ -37,9 +37,9 @@ TextureCube TextureCube::fromPixels(int32_t size, int channels, int componentByt
   return fromFaces(std::move(t));
 }
 
-TextureCube TextureCube::fromLevels(TexelFormat format,
-                                    const std::array<std::vector<std::vector<glm::vec4>>, 6>& levels,
-                                    int32_t size) {
+TextureCube TextureCube::fromLevels(
+    TexelFormat format, const std::array<std::vector<std::vector<glm::vec4>>, 6>& levels,
+    int32_t size) {
   std::array<Texture2D, 6> t;
   for (size_t f = 0; f < 6; ++f) t[f] = Texture2D::fromLevels(format, levels[f], size, size);
   return fromFaces(std::move(t));
@@ -154,12 +154,18 @@ struct IPoint {
 IPoint faceToPoint(int face, int32_t i, int32_t j, int32_t n) {
   const int32_t sc = 2 * i + 1 - n, tc = 2 * j + 1 - n;
   switch (face) {
-    case 0: return {{n, -tc, -sc}};
-    case 1: return {{-n, -tc, sc}};
-    case 2: return {{sc, n, tc}};
-    case 3: return {{sc, -n, -tc}};
-    case 4: return {{sc, -tc, n}};
-    default: return {{-sc, -tc, -n}};
+    case 0:
+      return {{n, -tc, -sc}};
+    case 1:
+      return {{-n, -tc, sc}};
+    case 2:
+      return {{sc, n, tc}};
+    case 3:
+      return {{sc, -n, -tc}};
+    case 4:
+      return {{sc, -tc, n}};
+    default:
+      return {{-sc, -tc, -n}};
   }
 }
 
@@ -195,9 +201,12 @@ bool cubeAdjacentTexel(int face, int32_t i, int32_t j, int32_t size, int& outFac
   // the old major coordinate moves half a texel inside the new face, to +-(size - 1).
   for (int a = 0; a < 3; ++a) {
     if (a == major) continue;
-    if (p.v[a] > size) p.v[a] = size;
-    else if (p.v[a] < -size) p.v[a] = -size;
-    else continue;
+    if (p.v[a] > size)
+      p.v[a] = size;
+    else if (p.v[a] < -size)
+      p.v[a] = -size;
+    else
+      continue;
     p.v[major] = p.v[major] > 0 ? size - 1 : -(size - 1);
     break;
   }
@@ -213,12 +222,24 @@ float cubeLambdaBase(const Sampler& s, int32_t size, glm::vec3 dir, glm::vec3 dP
   // The spec's derivative selection table: dsc, dtc and drc (the derivative of |rc|) per face.
   auto select = [&](glm::vec3 d, float& dsc, float& dtc, float& drc) {
     switch (c.face) {
-      case 0: dsc = -d.z, dtc = -d.y, drc = d.x; break;
-      case 1: dsc = d.z, dtc = -d.y, drc = -d.x; break;
-      case 2: dsc = d.x, dtc = d.z, drc = d.y; break;
-      case 3: dsc = d.x, dtc = -d.z, drc = -d.y; break;
-      case 4: dsc = d.x, dtc = -d.y, drc = d.z; break;
-      default: dsc = -d.x, dtc = -d.y, drc = -d.z; break;
+      case 0:
+        dsc = -d.z, dtc = -d.y, drc = d.x;
+        break;
+      case 1:
+        dsc = d.z, dtc = -d.y, drc = -d.x;
+        break;
+      case 2:
+        dsc = d.x, dtc = d.z, drc = d.y;
+        break;
+      case 3:
+        dsc = d.x, dtc = -d.z, drc = -d.y;
+        break;
+      case 4:
+        dsc = d.x, dtc = -d.y, drc = d.z;
+        break;
+      default:
+        dsc = -d.x, dtc = -d.y, drc = -d.z;
+        break;
     }
   };
   float dscx, dtcx, drcx, dscy, dtcy, drcy;

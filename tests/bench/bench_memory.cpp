@@ -43,8 +43,8 @@ double peakMiB() {
 void grid(int n, std::vector<glm::vec4>& pos, std::vector<uint32_t>& idx) {
   for (int y = 0; y <= n; ++y)
     for (int x = 0; x <= n; ++x)
-      pos.push_back({float(x) / float(n) * 2.0f - 1.0f, float(y) / float(n) * 2.0f - 1.0f,
-                     0.5f, 1.0f});
+      pos.push_back(
+          {float(x) / float(n) * 2.0f - 1.0f, float(y) / float(n) * 2.0f - 1.0f, 0.5f, 1.0f});
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
       uint32_t a = uint32_t(y * (n + 1) + x), b = a + 1, c = a + uint32_t(n + 1), d = c + 1;
@@ -68,7 +68,8 @@ int run(int w, int h, int n) {
   color.clear(glm::vec4(0.0f));
   depth.clear(1.0f);
   DrawStats s = draw(call, Framebuffer{&color, &depth}, GridVS{pos.data()}, UvFS{});
-  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%dx%d, %zu triangles (%llu set up): %.1f ms, %d threads, peak RSS %.0f MiB\n", w, h,
               idx.size() / 3, (unsigned long long)s.setupTriangles, ms, threadCount(), peakMiB());
   return 0;

@@ -34,7 +34,8 @@ std::vector<glm::vec<2, T>> quads(size_t n) {
   std::vector<glm::vec<2, T>> q;
   for (size_t i = 0; i < n; ++i) {
     float x = u(rng), y = u(rng), dx = step(rng), dy = step(rng) * 0.6f;
-    q.push_back({T(x, x + dx, x + dy * 0.2f, x + dx + dy * 0.2f), T(y, y + dx * 0.1f, y + dy, y + dy + dx * 0.1f)});
+    q.push_back({T(x, x + dx, x + dy * 0.2f, x + dx + dy * 0.2f),
+                 T(y, y + dx * 0.1f, y + dy, y + dy + dx * 0.1f)});
   }
   return q;
 }
@@ -48,7 +49,8 @@ void run(benchmark::State& state, const Sampler& s) {
     auto c = texture(tex, s, q[i++ & 4095]);
     benchmark::DoNotOptimize(c);
   }
-  state.counters["lookups/s"] = benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
+  state.counters["lookups/s"] =
+      benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
 }
 
 void BM_LodOnly(benchmark::State& state) {
@@ -110,7 +112,8 @@ void BM_Anisotropic8x(benchmark::State& state) {
     auto c = texture(tex, s, q[i++ & 4095]);
     benchmark::DoNotOptimize(c);
   }
-  state.counters["lookups/s"] = benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
+  state.counters["lookups/s"] =
+      benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
 }
 // The same quads without anisotropy (trilinear, the LOD of the long axis), for comparison.
 void BM_TrilinearGrazing(benchmark::State& state) {
@@ -122,7 +125,8 @@ void BM_TrilinearGrazing(benchmark::State& state) {
     auto c = texture(tex, s, q[i++ & 4095]);
     benchmark::DoNotOptimize(c);
   }
-  state.counters["lookups/s"] = benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
+  state.counters["lookups/s"] =
+      benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
 }
 
 // A 128^2 RGBA8 cube map with its mip chain; quads of directions stepping 0.5 to 3 texels per
@@ -138,11 +142,10 @@ void BM_CubeTrilinear(benchmark::State& state) {
         p[0] = uint8_t(on ? 224 : 32), p[1] = uint8_t(40 * f), p[2] = uint8_t(on ? 64 : 200);
         p[3] = 255;
       }
-  TextureCube cube = TextureCube::fromPixels(
-      n, 4, 1,
-      {faces[0].data(), faces[1].data(), faces[2].data(), faces[3].data(), faces[4].data(),
-       faces[5].data()},
-      false);
+  TextureCube cube = TextureCube::fromPixels(n, 4, 1,
+                                             {faces[0].data(), faces[1].data(), faces[2].data(),
+                                              faces[3].data(), faces[4].data(), faces[5].data()},
+                                             false);
   std::mt19937 rng(3);
   std::normal_distribution<float> g(0.0f, 1.0f);
   std::uniform_real_distribution<float> step(0.5f / 64.0f, 3.0f / 64.0f);
@@ -152,8 +155,8 @@ void BM_CubeTrilinear(benchmark::State& state) {
     glm::vec3 d(g(rng), g(rng), g(rng));
     d = glm::normalize(d);
     // Two directions perpendicular to d: one screen pixel along each.
-    const glm::vec3 a = glm::normalize(glm::cross(d, std::abs(d.y) < 0.9f ? glm::vec3(0, 1, 0)
-                                                                           : glm::vec3(1, 0, 0)));
+    const glm::vec3 a = glm::normalize(
+        glm::cross(d, std::abs(d.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
     const glm::vec3 b = glm::cross(d, a);
     const float sx = step(rng), sy = step(rng);
     glm::vec3 l[4];
@@ -167,7 +170,8 @@ void BM_CubeTrilinear(benchmark::State& state) {
     auto c = texture(cube, s, q[i++ & 4095]);
     benchmark::DoNotOptimize(c);
   }
-  state.counters["lookups/s"] = benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
+  state.counters["lookups/s"] =
+      benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
 }
 
 }  // namespace

@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
               shared + "/assets/models/DamagedHelmet/DamagedHelmet.glb",
               shared + "/assets/models/FlightHelmet/FlightHelmet.gltf"};
     if (!std::filesystem::exists(scenes[0])) {
-      std::printf("bench_scenes: %s is missing (no ../shared): nothing to measure\n", scenes[0].c_str());
+      std::printf("bench_scenes: %s is missing (no ../shared): nothing to measure\n",
+                  scenes[0].c_str());
       return 0;
     }
   }
@@ -93,13 +94,15 @@ int main(int argc, char** argv) {
     size_t agree = 0, n = size_t(w) * size_t(h);
     for (size_t i = 0; i < n; ++i) {
       bool ok = true;
-      for (int c = 0; c < 3; ++c) ok = ok && std::abs(int(color.data()[i * 4 + c]) - int(ref[i * 4 + c])) <= 2;
+      for (int c = 0; c < 3; ++c)
+        ok = ok && std::abs(int(color.data()[i * 4 + c]) - int(ref[i * 4 + c])) <= 2;
       agree += ok;
     }
     double mt = median(t), mg = median(tg);
     std::printf("%-22s %10llu %12.2f %12.2f %8.2f %9.2f%%\n",
                 std::filesystem::path(path).filename().string().c_str(),
-                (unsigned long long)r.triangleCount(), mt, mg, mt / mg, 100.0 * double(agree) / double(n));
+                (unsigned long long)r.triangleCount(), mt, mg, mt / mg,
+                100.0 * double(agree) / double(n));
     std::fflush(stdout);
   }
   return 0;

@@ -35,7 +35,8 @@ namespace {
 
 constexpr int kW = 256, kH = 256;
 
-// --- Statistics ------------------------------------------------------------------------------------
+// --- Statistics
+// ------------------------------------------------------------------------------------
 
 struct ColorStats {
   int covered = 0, onlyOne = 0;  // pixels both cover; pixels only one of them covers
@@ -56,9 +57,9 @@ struct ColorStats {
     std::cout << std::fixed << std::setprecision(3) << what << ": " << covered
               << " pixels covered by both (" << onlyOne << " by one only); colour difference in "
               << "1/255: max " << mx << ", mean " << mean << ", median " << percentile(0.5)
-              << ", p99 " << percentile(0.99) << ", p99.9 " << percentile(0.999) << "; within 1: "
-              << 100.0 * within(1) / std::max(1, covered) << "%, within 2: "
-              << 100.0 * within(2) / std::max(1, covered) << "%\n";
+              << ", p99 " << percentile(0.99) << ", p99.9 " << percentile(0.999)
+              << "; within 1: " << 100.0 * within(1) / std::max(1, covered)
+              << "%, within 2: " << 100.0 * within(2) / std::max(1, covered) << "%\n";
   }
 };
 
@@ -88,8 +89,7 @@ struct LodStats {
   void print(const std::string& what, double tol) const {
     std::cout << std::fixed << std::setprecision(4) << what << ": " << n
               << " pixels, |tessera - llvmpipe| max " << maxAbs << ", mean " << meanAbs
-              << ", mean signed " << meanSigned << " levels; " << over << " beyond " << tol
-              << "\n";
+              << ", mean signed " << meanSigned << " levels; " << over << " beyond " << tol << "\n";
   }
 };
 
@@ -234,9 +234,9 @@ TEST_F(glref_compare, TrilinearPlaneAtAGrazingAngle) {
   std::vector<glm::vec4> level0;
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x)
-      level0.push_back(glm::vec4(float(64 + 2 * tri(x, 64)), float(64 + 2 * tri(y + 32, 64)), 0.0f,
-                                 255.0f) /
-                       255.0f);
+      level0.push_back(
+          glm::vec4(float(64 + 2 * tri(x, 64)), float(64 + 2 * tri(y + 32, 64)), 0.0f, 255.0f) /
+          255.0f);
   const auto levels = boxChain(level0, size, 2, [](int l) { return float(16 + 20 * l) / 255.0f; });
   const Texture2D tex = Texture2D::fromLevels(TexelFormat::rgba8, levels, size, size);
   ASSERT_EQ(tex.levels(), 9);
@@ -321,7 +321,8 @@ TEST_F(glref_compare, TrilinearPlaneAtAGrazingAngle) {
   draw(call, Framebuffer{&colorBiased, nullptr}, PlaneVS{verts.data(), mvp}, PlaneFS{&tex, biased});
   Sampler perPixel = s;
   perPixel.lodDerivatives = LodDerivatives::perPixel;
-  draw(call, Framebuffer{&lodPixel, nullptr}, PlaneVS{verts.data(), mvp}, PlaneLodFS{&tex, perPixel});
+  draw(call, Framebuffer{&lodPixel, nullptr}, PlaneVS{verts.data(), mvp},
+       PlaneLodFS{&tex, perPixel});
   const ColorStats cb = compareRGBA8(colorBiased, glColor);
   const LodStats lp = compareLod(lodPixel, glLod, 0.05);
   std::cout << "plane, sensitivity: with LOD bias 0.5, " << 100.0 * cb.within(2) / cb.covered
@@ -345,7 +346,8 @@ TEST_F(glref_compare, TrilinearPlaneAtAGrazingAngle) {
 
 namespace {
 
-// --- (b) A mirror sphere reflecting a cube map ----------------------------------------------------
+// --- (b) A mirror sphere reflecting a cube map
+// ----------------------------------------------------
 
 struct SphereVertex {
   glm::vec3 position;  // = the normal (unit sphere at the origin)
@@ -482,7 +484,8 @@ TEST_F(glref_compare, MirrorSphereWithASeamlessCubeMap) {
                                    float(64 + 2 * tri(x + 11 * f, 16) + 2 * tri(y + 7 * f, 16)),
                                    255.0f) /
                          255.0f);
-    levels[size_t(f)] = boxChain(level0, size, 1, [](int l) { return float(16 + 20 * l) / 255.0f; });
+    levels[size_t(f)] =
+        boxChain(level0, size, 1, [](int l) { return float(16 + 20 * l) / 255.0f; });
   }
   const TextureCube cube = TextureCube::fromLevels(TexelFormat::rgba8, levels, size);
   ASSERT_EQ(cube.levels(), 8);
@@ -534,8 +537,8 @@ TEST_F(glref_compare, MirrorSphereWithASeamlessCubeMap) {
     for (int l = 0; l < cube.levels(); ++l) bytes.push_back(levelBytes(cube.face(f), l));
   for (int f = 0; f < 6; ++f)
     for (int l = 0; l < cube.levels(); ++l)
-      up[size_t(f)].push_back({cube.size(l), cube.size(l),
-                               bytes[size_t(f * cube.levels() + l)].data()});
+      up[size_t(f)].push_back(
+          {cube.size(l), cube.size(l), bytes[size_t(f * cube.levels() + l)].data()});
   glref::SamplerDesc sd;
   sd.wrapS = sd.wrapT = sd.wrapR = GL_CLAMP_TO_EDGE;
   sd.seamlessCube = true;
@@ -579,9 +582,12 @@ TEST_F(glref_compare, MirrorSphereWithASeamlessCubeMap) {
       cornerPixels += corner;
       edgePixels += edge;
       if (d > 2) {
-        if (corner) ++offCorner;
-        else if (edge) ++offEdge;
-        else ++offInterior;
+        if (corner)
+          ++offCorner;
+        else if (edge)
+          ++offEdge;
+        else
+          ++offInterior;
       }
       int& mx = corner ? maxCorner : (edge ? maxEdge : maxInterior);
       mx = std::max(mx, d);
@@ -613,7 +619,7 @@ TEST_F(glref_compare, MirrorSphereWithASeamlessCubeMap) {
   EXPECT_GT(cs.covered, kW * kH / 3);
   EXPECT_LT(cs.onlyOne, kW);
   EXPECT_GE(cs.within(2), int(0.99 * cs.covered));
-  EXPECT_GT(edgePixels, 500);  // the test does exercise seamless filtering...
+  EXPECT_GT(edgePixels, 500);   // the test does exercise seamless filtering...
   EXPECT_GT(cornerPixels, 20);  // ...and corners
   EXPECT_LE(offCorner, 40);     // corners: bounded (llvmpipe averages the three texels too)
   EXPECT_LE(offEdge + offInterior, cs.covered / 200);

@@ -50,7 +50,8 @@ struct ConstFS {
 /// Clip-space position of window pixel coordinate (x, y) for a w x h target with w_clip = 1,
 /// Vulkan convention (y down) or GL (y up).
 inline glm::vec4 windowToClip(float x, float y, int w, int h, float z = 0.5f, float wc = 1.0f) {
-  return glm::vec4((x / float(w) * 2.0f - 1.0f) * wc, (y / float(h) * 2.0f - 1.0f) * wc, z * wc, wc);
+  return glm::vec4((x / float(w) * 2.0f - 1.0f) * wc, (y / float(h) * 2.0f - 1.0f) * wc, z * wc,
+                   wc);
 }
 
 /// Additive blending: the target accumulates source colours (for counting coverage).

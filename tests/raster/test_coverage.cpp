@@ -39,9 +39,8 @@ Counts countCoverage(const std::vector<TestVertex>& v, const std::vector<uint32_
 // A jittered grid of n x n quads covering [x0, x1] x [y0, y1] in window coordinates, as an
 // indexed triangle list with alternating diagonals; interior vertices move by up to `jitter`
 // pixels, optionally snapped to pixel centres.
-void makeGrid(int n, float x0, float y0, float x1, float y1, float jitter, bool onCentres,
-              int w, int h, std::mt19937& rng, std::vector<TestVertex>& v,
-              std::vector<uint32_t>& idx) {
+void makeGrid(int n, float x0, float y0, float x1, float y1, float jitter, bool onCentres, int w,
+              int h, std::mt19937& rng, std::vector<TestVertex>& v, std::vector<uint32_t>& idx) {
   std::uniform_real_distribution<float> j(-jitter, jitter);
   for (int r = 0; r <= n; ++r) {
     for (int c = 0; c <= n; ++c) {
@@ -186,12 +185,9 @@ TEST(Clipping, HugeTrianglesCoverTheScreenOnce) {
   // region exactly right.
   for (float s : {3.0f, 1e3f, 1e6f}) {
     std::vector<TestVertex> v = {
-        {{-s, -s, 0.5f, 1.0f}, glm::vec4(1.0f)},
-        {{s, -s, 0.5f, 1.0f}, glm::vec4(1.0f)},
-        {{-s, s, 0.5f, 1.0f}, glm::vec4(1.0f)},
-        {{s, -s, 0.5f, 1.0f}, glm::vec4(1.0f)},
-        {{s, s, 0.5f, 1.0f}, glm::vec4(1.0f)},
-        {{-s, s, 0.5f, 1.0f}, glm::vec4(1.0f)},
+        {{-s, -s, 0.5f, 1.0f}, glm::vec4(1.0f)}, {{s, -s, 0.5f, 1.0f}, glm::vec4(1.0f)},
+        {{-s, s, 0.5f, 1.0f}, glm::vec4(1.0f)},  {{s, -s, 0.5f, 1.0f}, glm::vec4(1.0f)},
+        {{s, s, 0.5f, 1.0f}, glm::vec4(1.0f)},   {{-s, s, 0.5f, 1.0f}, glm::vec4(1.0f)},
     };
     PipelineState st;
     Counts c = countCoverage(v, nullptr, w, h, st);
@@ -287,7 +283,7 @@ PlaneResult checkPlane(Convention conv, const PlaneCase& pc) {
   ColorTarget target(w, h, Format::rgba32Float);
   target.clear(glm::vec4(-1.0f));
   DepthTarget depth(w, h);
-  const glm::vec2 uv[6] = {{0, 0}, {pc.uvScale, 0}, {pc.uvScale, pc.uvScale},
+  const glm::vec2 uv[6] = {{0, 0}, {pc.uvScale, 0},          {pc.uvScale, pc.uvScale},
                            {0, 0}, {pc.uvScale, pc.uvScale}, {0, pc.uvScale}};
   PlaneVS vs{proj, pc.origin, pc.e1 / pc.uvScale, pc.e2 / pc.uvScale, uv};
   DrawCall call;
@@ -315,8 +311,8 @@ PlaneResult checkPlane(Convention conv, const PlaneCase& pc) {
       glm::dvec4 e = exact(x + 0.5, y + 0.5);
       double u = e.x, v = e.y, z = e.z;  // z: view depth (the ray's -z component is 1)
       bool hit = z > n && z < f && u > 0 && v > 0 && u < S && v < S;
-      bool clear = u > margin && v > margin && u < S - margin && v < S - margin &&
-                   z > n * 1.01 && z < f * 0.99;
+      bool clear = u > margin && v > margin && u < S - margin && v < S - margin && z > n * 1.01 &&
+                   z < f * 0.99;
       bool band = z > 0 && u > -margin && v > -margin && u < S + margin && v < S + margin;
       glm::vec4 got = target.read(x, y);
       bool gotHit = got.w == 1.0f;
@@ -328,8 +324,8 @@ PlaneResult checkPlane(Convention conv, const PlaneCase& pc) {
         }
         glm::dvec4 ex = exact(x + 1.5, y + 0.5), ey = exact(x + 0.5, y + 1.5);
         double err = std::max(std::fabs(got.x - u), std::fabs(got.y - v));
-        double grad = std::max({std::fabs(ex.x - u), std::fabs(ex.y - v), std::fabs(ey.x - u),
-                                std::fabs(ey.y - v)});
+        double grad = std::max(
+            {std::fabs(ex.x - u), std::fabs(ex.y - v), std::fabs(ey.x - u), std::fabs(ey.y - v)});
         res.maxErr = std::max(res.maxErr, err / S);
         res.maxErrPx = std::max(res.maxErrPx, err / grad);
       } else if (gotHit && !band) {
@@ -377,9 +373,11 @@ TEST(Clipping, NanAndInfVerticesDropTheirTriangleOnly) {
   const int w = 32, h = 32;
   float nan = std::nanf(""), inf = INFINITY;
   std::vector<TestVertex> v = {
-      {{nan, 0, 0.5f, 1}, glm::vec4(1)}, {{1, 0, 0.5f, 1}, glm::vec4(1)}, {{0, 1, 0.5f, 1}, glm::vec4(1)},
-      {{0, 0, 0.5f, inf}, glm::vec4(1)}, {{1, 0, 0.5f, 1}, glm::vec4(1)}, {{0, 1, 0.5f, 1}, glm::vec4(1)},
-      {{-1, -1, 0.5f, 1}, glm::vec4(1)}, {{0, -1, 0.5f, 1}, glm::vec4(1)}, {{-1, 0, 0.5f, 1}, glm::vec4(1)},
+      {{nan, 0, 0.5f, 1}, glm::vec4(1)}, {{1, 0, 0.5f, 1}, glm::vec4(1)},
+      {{0, 1, 0.5f, 1}, glm::vec4(1)},   {{0, 0, 0.5f, inf}, glm::vec4(1)},
+      {{1, 0, 0.5f, 1}, glm::vec4(1)},   {{0, 1, 0.5f, 1}, glm::vec4(1)},
+      {{-1, -1, 0.5f, 1}, glm::vec4(1)}, {{0, -1, 0.5f, 1}, glm::vec4(1)},
+      {{-1, 0, 0.5f, 1}, glm::vec4(1)},
   };
   ColorTarget target(w, h, Format::rgba32Float);
   target.clear(glm::vec4(0.0f));
@@ -388,7 +386,8 @@ TEST(Clipping, NanAndInfVerticesDropTheirTriangleOnly) {
   DrawStats s = drawList(v, st, Framebuffer{&target, nullptr}, ConstFS{});
   EXPECT_EQ(s.dropped, 2u);
   EXPECT_EQ(s.setupTriangles, 1u);
-  // The valid triangle covers the top-left quarter's upper-left half: pixel (2, 2) yes, (14, 14) no.
+  // The valid triangle covers the top-left quarter's upper-left half: pixel (2, 2) yes, (14, 14)
+  // no.
   EXPECT_EQ(target.read(2, 2).x, 1.0f);
   EXPECT_EQ(target.read(14, 14).x, 0.0f);
   EXPECT_EQ(target.read(20, 20).x, 0.0f);

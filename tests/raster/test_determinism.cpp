@@ -25,7 +25,8 @@ std::vector<TestVertex> busyScene() {
       float w = wv(rng);
       glm::vec2 p = centre + size * glm::vec2(u(rng), u(rng));
       float z = (i % 97 == 0 && k == 0) ? -0.5f * w : c(rng) * w;  // some cross the near plane
-      v.push_back({glm::vec4(p * w, z, w), glm::vec4(c(rng), c(rng), c(rng), 0.3f + 0.5f * c(rng))});
+      v.push_back(
+          {glm::vec4(p * w, z, w), glm::vec4(c(rng), c(rng), c(rng), 0.3f + 0.5f * c(rng))});
     }
   }
   return v;
@@ -153,7 +154,8 @@ struct ImmediateColorFS : ColorFS {
 TEST(HiddenSurfaceRemoval, SameBytesAsShadingEveryFragmentInOrder) {
   std::vector<TestVertex> v = busyScene();
   for (auto& tv : v) tv.color.w = 1.0f;
-  for (CompareOp op : {CompareOp::less, CompareOp::lessOrEqual, CompareOp::greater, CompareOp::always}) {
+  for (CompareOp op :
+       {CompareOp::less, CompareOp::lessOrEqual, CompareOp::greater, CompareOp::always}) {
     for (bool depthTest : {true, false}) {
       for (bool simd : {true, false}) {
         setSimdEnabled(simd);

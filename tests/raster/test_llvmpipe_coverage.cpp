@@ -35,8 +35,8 @@ struct IdFS {
 
 struct Result {
   int w, h;
-  std::vector<uint32_t> id;    // last writer per pixel (0 = none), top row first
-  std::vector<float> count;    // fragments per pixel
+  std::vector<uint32_t> id;  // last writer per pixel (0 = none), top row first
+  std::vector<float> count;  // fragments per pixel
 };
 
 Result renderTessera(const std::vector<glm::vec4>& clip, int w, int h) {

@@ -1,4 +1,5 @@
-// Output merger: depth compare ops, blend equations, formats and sRGB, against hand-computed values.
+// Output merger: depth compare ops, blend equations, formats and sRGB, against hand-computed
+// values.
 #include <gtest/gtest.h>
 
 #include "shaders.h"
@@ -115,9 +116,9 @@ TEST(Formats, HalfFloatConversion) {
   EXPECT_EQ(floatToHalf(1.0f), 0x3c00);
   EXPECT_EQ(floatToHalf(-2.0f), 0xc000);
   EXPECT_EQ(floatToHalf(65504.0f), 0x7bff);
-  EXPECT_EQ(floatToHalf(65520.0f), 0x7c00);          // rounds to infinity
-  EXPECT_EQ(floatToHalf(5.9604645e-8f), 0x0001);     // smallest subnormal
-  EXPECT_EQ(floatToHalf(2.9802322e-8f), 0x0000);     // half of it: ties to even
+  EXPECT_EQ(floatToHalf(65520.0f), 0x7c00);               // rounds to infinity
+  EXPECT_EQ(floatToHalf(5.9604645e-8f), 0x0001);          // smallest subnormal
+  EXPECT_EQ(floatToHalf(2.9802322e-8f), 0x0000);          // half of it: ties to even
   EXPECT_EQ(floatToHalf(1.0f + 1.0f / 2048.0f), 0x3c00);  // tie -> even
   EXPECT_EQ(floatToHalf(1.0f + 3.0f / 2048.0f), 0x3c02);  // tie -> even (up)
   EXPECT_TRUE(std::isnan(halfToFloat(floatToHalf(std::nanf("")))));

@@ -86,9 +86,9 @@ TEST(Setup, TopLeftRuleOnPixelCentres) {
   WindowVertex v[3] = {{2.5f, 2.5f, 0, 1}, {10.5f, 2.5f, 0, 1}, {2.5f, 10.5f, 0, 1}};
   TriangleSetup t;
   ASSERT_TRUE(setupTriangle(p, v, t));
-  EXPECT_TRUE(covers(t, 2, 2));   // the corner: on both owned edges
-  EXPECT_TRUE(covers(t, 2, 5));   // on the left edge
-  EXPECT_TRUE(covers(t, 5, 2));   // on the top edge
+  EXPECT_TRUE(covers(t, 2, 2));  // the corner: on both owned edges
+  EXPECT_TRUE(covers(t, 2, 5));  // on the left edge
+  EXPECT_TRUE(covers(t, 5, 2));  // on the top edge
   EXPECT_FALSE(covers(t, 1, 5));
   EXPECT_FALSE(covers(t, 5, 1));
   // Mirror it so the legs become right and bottom edges: they own nothing.
@@ -123,7 +123,8 @@ TEST(Setup, ZeroAreaAndCulling) {
   TriangleSetup t;
   WindowVertex line[3] = {{1, 1, 0, 1}, {5, 5, 0, 1}, {9, 9, 0, 1}};
   EXPECT_FALSE(setupTriangle(p, line, t));
-  // Counter-clockwise in the picture (Vulkan, y down): (1,1) -> (1,9) -> (9,1) turns left on screen.
+  // Counter-clockwise in the picture (Vulkan, y down): (1,1) -> (1,9) -> (9,1) turns left on
+  // screen.
   WindowVertex ccw[3] = {{1, 1, 0, 1}, {1, 9, 0, 1}, {9, 1, 0, 1}};
   ASSERT_TRUE(setupTriangle(p, ccw, t));
   EXPECT_TRUE(t.frontFacing);

@@ -65,7 +65,8 @@ TEST(Interpolation, ProvokingVertexOfStripsAndFans) {
   // Four vertices with red = index / 4; flat red shows which vertex provoked each triangle.
   std::vector<TestVertex> v;
   const glm::vec2 p[4] = {{-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
-  for (int i = 0; i < 4; ++i) v.push_back({glm::vec4(p[i], 0.5f, 1), glm::vec4(float(i) / 4.0f, 0, 0, 1)});
+  for (int i = 0; i < 4; ++i)
+    v.push_back({glm::vec4(p[i], 0.5f, 1), glm::vec4(float(i) / 4.0f, 0, 0, 1)});
   PipelineState st;
   st.topology = Topology::triangleStrip;
   st.defaultInterpolation = Interpolation::flat;
@@ -83,8 +84,8 @@ TEST(Interpolation, ProvokingVertexOfStripsAndFans) {
   EXPECT_EQ(renderAt(f, st, 5, 30).x, 0.25f);   // triangle 0: vertex 1 of the fan = v[1]
   EXPECT_EQ(renderAt(f, st, 58, 30).x, 0.75f);  // triangle 1: vertex 2 of the fan = v[3]
   st.raster.provokingVertex = ProvokingVertex::last;
-  EXPECT_EQ(renderAt(f, st, 5, 30).x, 0.75f);   // vertex 2 of the fan = v[3]
-  EXPECT_EQ(renderAt(f, st, 58, 30).x, 0.5f);   // vertex 3 of the fan = v[2]
+  EXPECT_EQ(renderAt(f, st, 5, 30).x, 0.75f);  // vertex 2 of the fan = v[3]
+  EXPECT_EQ(renderAt(f, st, 58, 30).x, 0.5f);  // vertex 3 of the fan = v[2]
 }
 
 namespace {
@@ -104,7 +105,8 @@ struct DiscardFS {
 
 TEST(FragmentStage, DiscardKeepsColourAndDepthUntouched) {
   // Red runs from 0 at x = 0 to 1 at x = 64 (noperspective, w = 1): left half discarded.
-  std::vector<TestVertex> v = {{{-1, -1, 0.25f, 1}, {0, 0, 0, 1}}, {{3, -1, 0.25f, 1}, {2, 0, 0, 1}},
+  std::vector<TestVertex> v = {{{-1, -1, 0.25f, 1}, {0, 0, 0, 1}},
+                               {{3, -1, 0.25f, 1}, {2, 0, 0, 1}},
                                {{-1, 3, 0.25f, 1}, {0, 0, 0, 1}}};
   ColorTarget c(64, 64, Format::rgba32Float);
   DepthTarget d(64, 64);
@@ -121,7 +123,8 @@ TEST(FragmentStage, DiscardKeepsColourAndDepthUntouched) {
 }
 
 TEST(FragmentStage, DepthOutputReplacesInterpolatedDepth) {
-  std::vector<TestVertex> v = {{{-1, -1, 0.25f, 1}, {0, 0, 0, 1}}, {{3, -1, 0.25f, 1}, {2, 0, 0, 1}},
+  std::vector<TestVertex> v = {{{-1, -1, 0.25f, 1}, {0, 0, 0, 1}},
+                               {{3, -1, 0.25f, 1}, {2, 0, 0, 1}},
                                {{-1, 3, 0.25f, 1}, {0, 0, 0, 1}}};
   ColorTarget c(64, 64, Format::rgba32Float);
   DepthTarget d(64, 64);
@@ -172,7 +175,8 @@ TEST(OutputMerger, ScissorWriteMaskAndViewportDepthRange) {
 }
 
 TEST(InputAssembly, IndexTypesAndOutOfRangeIndices) {
-  std::vector<TestVertex> v = {{{-1, -1, 0.5f, 1}, glm::vec4(1)}, {{3, -1, 0.5f, 1}, glm::vec4(1)},
+  std::vector<TestVertex> v = {{{-1, -1, 0.5f, 1}, glm::vec4(1)},
+                               {{3, -1, 0.5f, 1}, glm::vec4(1)},
                                {{-1, 3, 0.5f, 1}, glm::vec4(1)}};
   ColorTarget c(8, 8, Format::rgba8Unorm);
   const uint8_t i8[3] = {0, 1, 2};
@@ -182,7 +186,8 @@ TEST(InputAssembly, IndexTypesAndOutOfRangeIndices) {
     DrawCall call;
     call.vertexCount = 3;
     call.indexType = type;
-    call.indices = type == IndexType::u8 ? static_cast<const void*>(i8) : static_cast<const void*>(i16);
+    call.indices =
+        type == IndexType::u8 ? static_cast<const void*>(i8) : static_cast<const void*>(i16);
     call.indexCount = 3;
     draw(call, Framebuffer{&c, nullptr}, PassVS{v.data()}, ColorFS{});
     EXPECT_EQ(c.read8(4, 4).x, 255);
@@ -194,7 +199,8 @@ TEST(InputAssembly, IndexTypesAndOutOfRangeIndices) {
   call.indices = bad;
   call.indexCount = 3;
   c.clear(glm::vec4(0.0f));
-  EXPECT_THROW(draw(call, Framebuffer{&c, nullptr}, PassVS{v.data()}, ColorFS{}), std::invalid_argument);
+  EXPECT_THROW(draw(call, Framebuffer{&c, nullptr}, PassVS{v.data()}, ColorFS{}),
+               std::invalid_argument);
   EXPECT_EQ(c.read8(4, 4).x, 0);  // nothing drawn
 }
 

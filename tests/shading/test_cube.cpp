@@ -76,8 +76,8 @@ TEST(cube, FacesAndOrientationFollowTheSpecTable) {
   const glm::vec3 st00[6] = {{1, 0.8f, 0.8f},   {-1, 0.8f, -0.8f}, {-0.8f, 1, -0.8f},
                              {-0.8f, -1, 0.8f}, {-0.8f, 0.8f, 1},  {0.8f, 0.8f, -1}};
   // sc = +0.8, tc = -0.8 (s = 0.9, t = 0.1).
-  const glm::vec3 st10[6] = {{1, 0.8f, -0.8f}, {-1, 0.8f, 0.8f},  {0.8f, 1, -0.8f},
-                             {0.8f, -1, 0.8f}, {0.8f, 0.8f, 1},   {-0.8f, 0.8f, -1}};
+  const glm::vec3 st10[6] = {{1, 0.8f, -0.8f}, {-1, 0.8f, 0.8f}, {0.8f, 1, -0.8f},
+                             {0.8f, -1, 0.8f}, {0.8f, 0.8f, 1},  {-0.8f, 0.8f, -1}};
   // sc = -0.8, tc = +0.8 (s = 0.1, t = 0.9).
   const glm::vec3 st01[6] = {{1, -0.8f, 0.8f},   {-1, -0.8f, -0.8f}, {-0.8f, 1, 0.8f},
                              {-0.8f, -1, -0.8f}, {-0.8f, -0.8f, 1},  {0.8f, -0.8f, -1}};
@@ -107,9 +107,9 @@ TEST(cube, TiesFollowTheSpecRule) {
     int face;
   };
   const Case cases[] = {
-      {{1, 1, 0}, 2},   {{1, -1, 0}, 3},  {{-1, 1, 0}, 2},  {{1, 0, 1}, 4},   {{1, 0, -1}, 5},
-      {{0, 1, 1}, 4},   {{0, -1, -1}, 5}, {{1, 1, 1}, 4},   {{-1, -1, -1}, 5}, {{1, 1, -1}, 5},
-      {{-2, 2, 2}, 4},  {{3, -3, 1}, 3},  {{0, 0, -0.0f}, 5}, {{-0.0f, 0, 0}, 4},
+      {{1, 1, 0}, 2},  {{1, -1, 0}, 3},  {{-1, 1, 0}, 2},    {{1, 0, 1}, 4},     {{1, 0, -1}, 5},
+      {{0, 1, 1}, 4},  {{0, -1, -1}, 5}, {{1, 1, 1}, 4},     {{-1, -1, -1}, 5},  {{1, 1, -1}, 5},
+      {{-2, 2, 2}, 4}, {{3, -3, 1}, 3},  {{0, 0, -0.0f}, 5}, {{-0.0f, 0, 0}, 4},
   };
   const TextureCube t = indexCube(5);
   for (const Case& c : cases) {
@@ -139,7 +139,8 @@ TEST(cube, AdjacentTexelsAreConsistent) {
           ASSERT_GE(j2, 0);
           ASSERT_LT(j2, n);
           // The texel of f2 on the edge shared with f: step back out of f2 towards f.
-          const bool onLeft = i2 == 0, onRight = i2 == n - 1, onTop = j2 == 0, onBottom = j2 == n - 1;
+          const bool onLeft = i2 == 0, onRight = i2 == n - 1, onTop = j2 == 0,
+                     onBottom = j2 == n - 1;
           bool back = false;
           const int32_t steps[4][2] = {{i2 - 1, j2}, {i2 + 1, j2}, {i2, j2 - 1}, {i2, j2 + 1}};
           const bool valid[4] = {onLeft, onRight, onTop, onBottom};
@@ -404,7 +405,8 @@ TEST(cube, LoadsSixFiles) {
   for (int f = 0; f < 6; ++f) {
     paths[size_t(f)] = (dir / ("face" + std::to_string(f) + ".png")).string();
     for (int i = 0; i < 8 * 8; ++i)
-      px[size_t(f)].insert(px[size_t(f)].end(), {uint8_t(i * 3), uint8_t(f * 40), uint8_t(255 - i)});
+      px[size_t(f)].insert(px[size_t(f)].end(),
+                           {uint8_t(i * 3), uint8_t(f * 40), uint8_t(255 - i)});
     auto out = OIIO::ImageOutput::create(paths[size_t(f)]);
     ASSERT_TRUE(out);
     ASSERT_TRUE(out->open(paths[size_t(f)], OIIO::ImageSpec(8, 8, 3, OIIO::TypeDesc::UINT8)));
@@ -489,7 +491,8 @@ TEST(cube, SimdAndScalarLanesAgreeBitForBit) {
     cs.sampler.minFilter = iter % 7 == 0 ? Filter::nearest : Filter::linear;
     cs.sampler.mipmapMode = MipmapMode(iter % 3);
     cs.lodDerivatives = iter % 2 ? LodDerivatives::perPixel : LodDerivatives::perQuad;
-    cs.sampler.lodApproximation = iter % 4 == 3 ? LodApproximation::maxAbs : LodApproximation::exact;
+    cs.sampler.lodApproximation =
+        iter % 4 == 3 ? LodApproximation::maxAbs : LodApproximation::exact;
     cs.seamless = iter % 11 != 0;
     cs.sampler.addressModeU = AddressMode(iter % 5);
     float d[3][4], dx[3][4], dy[3][4], lod[4];

@@ -83,24 +83,25 @@ TEST_F(formats, Png16BitIsRgba16Unorm) {
     }
   // RGB without alpha: rgba16 with A = 1.
   std::vector<uint16_t> rgb = {65535, 0, 1, 2, 3, 40000};
-  const Texture2D t3 = Texture2D::load(write("rgb16.png", 2, 1, 3, OIIO::TypeDesc::UINT16,
-                                             rgb.data()),
-                                       false);
+  const Texture2D t3 =
+      Texture2D::load(write("rgb16.png", 2, 1, 3, OIIO::TypeDesc::UINT16, rgb.data()), false);
   EXPECT_EQ(t3.format(), TexelFormat::rgba16);
-  EXPECT_EQ(t3.texel(0, 1, 0), glm::vec4(2.0f / 65535.0f, 3.0f / 65535.0f, 40000.0f / 65535.0f, 1.0f));
+  EXPECT_EQ(t3.texel(0, 1, 0),
+            glm::vec4(2.0f / 65535.0f, 3.0f / 65535.0f, 40000.0f / 65535.0f, 1.0f));
 }
 
 TEST_F(formats, Png8BitIsRgba8) {
   std::vector<uint8_t> px = {0, 1, 128, 255, 254, 3, 77, 255};
-  const Texture2D t = Texture2D::load(write("rgba8.png", 2, 1, 4, OIIO::TypeDesc::UINT8, px.data()),
-                                      false);
+  const Texture2D t =
+      Texture2D::load(write("rgba8.png", 2, 1, 4, OIIO::TypeDesc::UINT8, px.data()), false);
   EXPECT_EQ(t.format(), TexelFormat::rgba8);
   EXPECT_EQ(t.texel(0, 0, 0), glm::vec4(0.0f, unorm8ToFloat(1), unorm8ToFloat(128), 1.0f));
   EXPECT_EQ(sampleNearest(t, 1, 0),
             glm::vec4(unorm8ToFloat(254), unorm8ToFloat(3), unorm8ToFloat(77), 1.0f));
   const Texture2D s = Texture2D::load((dir_ / "rgba8.png").string(), true);
   EXPECT_EQ(s.format(), TexelFormat::rgba8Srgb);
-  EXPECT_EQ(s.texel(0, 1, 0), glm::vec4(srgb8ToLinear(254), srgb8ToLinear(3), srgb8ToLinear(77), 1.0f));
+  EXPECT_EQ(s.texel(0, 1, 0),
+            glm::vec4(srgb8ToLinear(254), srgb8ToLinear(3), srgb8ToLinear(77), 1.0f));
 }
 
 // Straight alpha: a translucent texel's colour is the file's colour, not colour * alpha.
@@ -108,23 +109,23 @@ TEST_F(formats, PngAlphaStaysStraight) {
   std::vector<uint8_t> px8 = {200, 100, 50, 128, 254, 3, 77, 0};
   const Texture2D t8 =
       Texture2D::load(write("alpha8.png", 2, 1, 4, OIIO::TypeDesc::UINT8, px8.data()), false);
-  EXPECT_EQ(t8.texel(0, 0, 0), glm::vec4(unorm8ToFloat(200), unorm8ToFloat(100),
-                                         unorm8ToFloat(50), unorm8ToFloat(128)));
+  EXPECT_EQ(t8.texel(0, 0, 0), glm::vec4(unorm8ToFloat(200), unorm8ToFloat(100), unorm8ToFloat(50),
+                                         unorm8ToFloat(128)));
   EXPECT_EQ(t8.texel(0, 1, 0),
             glm::vec4(unorm8ToFloat(254), unorm8ToFloat(3), unorm8ToFloat(77), 0.0f));
   std::vector<uint16_t> px16 = {60000, 30000, 1, 32768};
   const Texture2D t16 =
       Texture2D::load(write("alpha16.png", 1, 1, 4, OIIO::TypeDesc::UINT16, px16.data()), false);
-  EXPECT_EQ(t16.texel(0, 0, 0), glm::vec4(60000.0f / 65535.0f, 30000.0f / 65535.0f,
-                                          1.0f / 65535.0f, 32768.0f / 65535.0f));
+  EXPECT_EQ(t16.texel(0, 0, 0), glm::vec4(60000.0f / 65535.0f, 30000.0f / 65535.0f, 1.0f / 65535.0f,
+                                          32768.0f / 65535.0f));
 }
 
 // Radiance RGBE stores an 8-bit mantissa per channel with a shared exponent: values whose
 // mantissas fit relative to the largest channel survive exactly, including ones far above 1.
 TEST_F(formats, HdrIsFloatAndKeepsValuesAboveOne) {
-  const std::vector<float> px = {2.0f,    1.0f,  0.5f,   6.0f,   3.0f,  1.5f,
-                                 1024.0f, 512.0f, 256.0f, 100.0f, 0.0f,  4.0f,
-                                 0.25f,   0.125f, 0.0625f, 0.0f,  0.0f,  0.0f};
+  const std::vector<float> px = {2.0f,    1.0f,   0.5f,    6.0f,   3.0f, 1.5f,
+                                 1024.0f, 512.0f, 256.0f,  100.0f, 0.0f, 4.0f,
+                                 0.25f,   0.125f, 0.0625f, 0.0f,   0.0f, 0.0f};
   const Texture2D t =
       Texture2D::load(write("values.hdr", 3, 2, 3, OIIO::TypeDesc::FLOAT, px.data()), false);
   EXPECT_EQ(t.format(), TexelFormat::rgba32f);
@@ -138,8 +139,8 @@ TEST_F(formats, HdrIsFloatAndKeepsValuesAboveOne) {
 // OpenEXR half: the stored halves come back exactly as floats, negative and large values included
 // (values not representable in half are compared with their half rounding).
 TEST_F(formats, ExrHalfIsFloatAndKeepsNegativesAndLargeValues) {
-  const float values[] = {-0.0625f, 3.5f, 1000.0f, 65504.0f, -2.25f, 0.1f, -0.08f, 1.0f,
-                          0.0f,     -0.0f, 12.75f, 0.5f};
+  const float values[] = {-0.0625f, 3.5f, 1000.0f, 65504.0f, -2.25f, 0.1f,
+                          -0.08f,   1.0f, 0.0f,    -0.0f,    12.75f, 0.5f};
   std::vector<uint16_t> half;
   for (float v : values) half.push_back(floatToHalf(v));
   const Texture2D t =
@@ -147,7 +148,8 @@ TEST_F(formats, ExrHalfIsFloatAndKeepsNegativesAndLargeValues) {
   EXPECT_EQ(t.format(), TexelFormat::rgba32f);
   for (int x = 0; x < 3; ++x) {
     const glm::vec4 want(halfToFloat(half[size_t(x) * 4]), halfToFloat(half[size_t(x) * 4 + 1]),
-                         halfToFloat(half[size_t(x) * 4 + 2]), halfToFloat(half[size_t(x) * 4 + 3]));
+                         halfToFloat(half[size_t(x) * 4 + 2]),
+                         halfToFloat(half[size_t(x) * 4 + 3]));
     EXPECT_EQ(t.texel(0, x, 0), want) << x;
     EXPECT_EQ(sampleNearest(t, x, 0), want) << x;
   }

@@ -44,10 +44,10 @@ Texture2D levelIndexTexture() {
 }
 
 struct Plane {
-  double f = 400.0;     // focal length in pixels
-  double d = 2.0;       // distance of the plane's reference point
-  double theta = 0.0;   // tilt (radians)
-  double L = 1.0;       // world size of one texture period
+  double f = 400.0;    // focal length in pixels
+  double d = 2.0;      // distance of the plane's reference point
+  double theta = 0.0;  // tilt (radians)
+  double L = 1.0;      // world size of one texture period
 
   double D(double y) const { return std::cos(theta) - (y / f) * std::sin(theta); }
   glm::dvec2 st(double x, double y) const {
@@ -111,8 +111,8 @@ TEST(lod, TextureGradMatchesTheAnalyticPlane) {
           const float got = textureGrad(tex, s, uv, gx, gy).x[0];
           worst[aniso] = std::max(worst[aniso], std::abs(double(got) - expect));
           ++checked;
-          ASSERT_NEAR(got, expect, 1e-4) << "theta " << deg << " pixel " << xi << "," << yi
-                                          << " aniso " << aniso;
+          ASSERT_NEAR(got, expect, 1e-4)
+              << "theta " << deg << " pixel " << xi << "," << yi << " aniso " << aniso;
         }
     }
   }
@@ -152,7 +152,8 @@ TEST(lod, QueryLodOfQuadsMatchesTheAnalyticFiniteDifferences) {
           }
           const glm::vec<2, Q> uv{Q::load(su), Q::load(sv)};
           const glm::vec<2, Q> q = textureQueryLod(tex, s, uv);
-          const glm::vec<2, S> qs = textureQueryLod(tex, s, glm::vec<2, S>{S::load(su), S::load(sv)});
+          const glm::vec<2, S> qs =
+              textureQueryLod(tex, s, glm::vec<2, S>{S::load(su), S::load(sv)});
           for (int lane = 0; lane < 4; ++lane) {
             // Lane's fine derivatives: the difference along its row and along its column.
             const int row = lane & 2, col = lane & 1;
@@ -170,16 +171,17 @@ TEST(lod, QueryLodOfQuadsMatchesTheAnalyticFiniteDifferences) {
           // For the record: finite differences against the true derivative at lane 0.
           glm::dvec2 ddx, ddy;
           p.derivatives(xi, yi, ddx, ddy);
-          const double exact = aniso ? anisotropicLambda(rhoOf(ddx, ddy), 16.0)
-                                     : isotropicLambda(rhoOf(ddx, ddy));
+          const double exact =
+              aniso ? anisotropicLambda(rhoOf(ddx, ddy), 16.0) : isotropicLambda(rhoOf(ddx, ddy));
           worstVsDerivative = std::max(worstVsDerivative, std::abs(double(q.y[0]) - exact));
         }
     }
   }
   EXPECT_GT(checked, 2000);
-  std::printf("textureQueryLod vs analytic finite differences: max error %.3g levels "
-              "(isotropic), %.3g (16x); vs the derivative itself %.3g\n",
-              worst[0], worst[1], worstVsDerivative);
+  std::printf(
+      "textureQueryLod vs analytic finite differences: max error %.3g levels "
+      "(isotropic), %.3g (16x); vs the derivative itself %.3g\n",
+      worst[0], worst[1], worstVsDerivative);
 }
 
 TEST(lod, FacingPlaneHasTheClosedFormLod) {
@@ -219,8 +221,8 @@ TEST(lod, AnisotropicFootprintSamplesAndLambda) {
   s.anisotropyLod = AnisotropyLod::ratio;
   s.maxAnisotropy = 8.0f;
   const float c = 40.0f / std::sqrt(2.0f);
-  f = detail::anisotropicFootprint(s, Q(c / w), Q(c / h), Q(-0.5f / w), Q(0.5f * std::sqrt(3.0f) / h),
-                                   w, h);
+  f = detail::anisotropicFootprint(s, Q(c / w), Q(c / h), Q(-0.5f / w),
+                                   Q(0.5f * std::sqrt(3.0f) / h), w, h);
   EXPECT_EQ(f.samples[0], 8);
   EXPECT_TRUE(f.alongX[0]);
   EXPECT_NEAR(f.lambdaBase[0], std::log2(5.0), 1e-5);
@@ -255,9 +257,9 @@ TEST(lod, GrazingPlaneSampleCountAndLambda) {
       const Rho r = rhoOf(ddx, ddy);
       ASSERT_GT(r.y, r.x);
       const double eta = std::min(r.y / r.x, double(maxAniso));
-      const auto f = detail::anisotropicFootprint(
-          s, Q(float(ddx.x)), Q(float(ddx.y)), Q(float(ddy.x)), Q(float(ddy.y)), float(kSize),
-          float(kSize));
+      const auto f =
+          detail::anisotropicFootprint(s, Q(float(ddx.x)), Q(float(ddx.y)), Q(float(ddy.x)),
+                                       Q(float(ddy.y)), float(kSize), float(kSize));
       EXPECT_EQ(f.samples[0], int(std::ceil(eta))) << maxAniso << " " << yi;
       EXPECT_FALSE(f.alongX[0]);
       const double expect = anisotropicLambda(r, maxAniso);

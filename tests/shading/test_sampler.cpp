@@ -147,42 +147,45 @@ TEST(Sampler, SimdAndScalarPathsAgreeToTheBit) {
   // Run twice: with the AVX2 kernels (where the CPU has them) and with SSE2 only.
   const bool avx2 = detail::avx2Enabled();
   for (bool useAvx2 : {true, false}) {
-  detail::setAvx2Enabled(useAvx2 && avx2);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> c(-2.0f, 3.0f), l(-2.0f, 9.0f);
-  std::vector<uint8_t> px(37 * 23 * 4);
-  for (auto& b : px) b = uint8_t(rng());
-  for (bool srgb : {false, true}) {
-    Texture2D npot = Texture2D::fromPixels(37, 23, 4, 1, px.data(), srgb);
-    Texture2D pot = Texture2D::fromPixels(16, 32, 4, 1, px.data(), srgb);
-    for (const Texture2D* t : {&npot, &pot}) {
-      for (int mode = 0; mode < 5; ++mode) {
-        for (MipmapMode mm : {MipmapMode::none, MipmapMode::nearest, MipmapMode::linear}) {
-          Sampler s;
-          s.addressModeU = AddressMode(mode);
-          s.addressModeV = AddressMode((mode + 2) % 5);
-          s.mipmapMode = mm;
-          s.borderColor = glm::vec4(0.1f, 0.2f, 0.3f, 0.4f);
-          for (int i = 0; i < 300; ++i) {
-            float u[4], v[4];
-            for (int k = 0; k < 4; ++k) {
-              u[k] = c(rng);
-              v[k] = c(rng);
+    detail::setAvx2Enabled(useAvx2 && avx2);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> c(-2.0f, 3.0f), l(-2.0f, 9.0f);
+    std::vector<uint8_t> px(37 * 23 * 4);
+    for (auto& b : px) b = uint8_t(rng());
+    for (bool srgb : {false, true}) {
+      Texture2D npot = Texture2D::fromPixels(37, 23, 4, 1, px.data(), srgb);
+      Texture2D pot = Texture2D::fromPixels(16, 32, 4, 1, px.data(), srgb);
+      for (const Texture2D* t : {&npot, &pot}) {
+        for (int mode = 0; mode < 5; ++mode) {
+          for (MipmapMode mm : {MipmapMode::none, MipmapMode::nearest, MipmapMode::linear}) {
+            Sampler s;
+            s.addressModeU = AddressMode(mode);
+            s.addressModeV = AddressMode((mode + 2) % 5);
+            s.mipmapMode = mm;
+            s.borderColor = glm::vec4(0.1f, 0.2f, 0.3f, 0.4f);
+            for (int i = 0; i < 300; ++i) {
+              float u[4], v[4];
+              for (int k = 0; k < 4; ++k) {
+                u[k] = c(rng);
+                v[k] = c(rng);
+              }
+              float lod = l(rng);
+              auto a = textureLod(
+                  t[0], s, glm::vec<2, simd::qfloat>(simd::qfloat::load(u), simd::qfloat::load(v)),
+                  simd::qfloat(lod));
+              auto b = textureLod(
+                  t[0], s,
+                  glm::vec<2, scalar::qfloat>(scalar::qfloat::load(u), scalar::qfloat::load(v)),
+                  scalar::qfloat(lod));
+              for (int ch = 0; ch < 4; ++ch)
+                for (int k = 0; k < 4; ++k)
+                  ASSERT_EQ(std::bit_cast<uint32_t>(a[ch][k]), std::bit_cast<uint32_t>(b[ch][k]))
+                      << "avx2 " << useAvx2;
             }
-            float lod = l(rng);
-            auto a = textureLod(t[0], s, glm::vec<2, simd::qfloat>(simd::qfloat::load(u), simd::qfloat::load(v)),
-                                simd::qfloat(lod));
-            auto b = textureLod(t[0], s, glm::vec<2, scalar::qfloat>(scalar::qfloat::load(u), scalar::qfloat::load(v)),
-                                scalar::qfloat(lod));
-            for (int ch = 0; ch < 4; ++ch)
-              for (int k = 0; k < 4; ++k)
-                ASSERT_EQ(std::bit_cast<uint32_t>(a[ch][k]), std::bit_cast<uint32_t>(b[ch][k]))
-                    << "avx2 " << useAvx2;
           }
         }
       }
     }
-  }
   }
   detail::setAvx2Enabled(avx2);
 }
@@ -279,7 +282,8 @@ TEST(Sampler, NewFeaturesSimdAndScalarAgreeToTheBit) {
           const V2S us{S::load(q.u), S::load(q.v)};
           const glm::ivec2 off(offs(rng), offs(rng));
           ASSERT_TRUE(sameBits(texture(*t, s, uq), texture(*t, s, us))) << config << " " << i;
-          ASSERT_TRUE(sameBits(textureOffset(*t, s, uq, off, 0.5f), textureOffset(*t, s, us, off, 0.5f)));
+          ASSERT_TRUE(
+              sameBits(textureOffset(*t, s, uq, off, 0.5f), textureOffset(*t, s, us, off, 0.5f)));
           const QuadUV d1 = randomQuad(rng), d2 = randomQuad(rng);
           const V2Q gxq{Q::load(d1.u) - Q(d1.u[0]), Q::load(d1.v) - Q(d1.v[0])};
           const V2Q gyq{Q::load(d2.u) - Q(d2.u[0]), Q::load(d2.v) - Q(d2.v[0])};
@@ -356,10 +360,10 @@ TEST(Sampler, GatherOrderAndOffsets) {
   cs.addressModeU = cs.addressModeV = AddressMode::clampToEdge;
   // Texels: (0, 0) = 0, (1, 0) = 128, (0, 1) = 255 (alpha 128), (1, 1) = 64 (alpha 0).
   const auto g = textureGather(st, cs, V2Q{Q(0.5f), Q(0.5f)}, 0);
-  EXPECT_EQ(g.x[0], srgb8ToLinear(255));  // (i0, j1) = (0, 1)
-  EXPECT_EQ(g.y[0], srgb8ToLinear(64));   // (1, 1)
-  EXPECT_EQ(g.z[0], srgb8ToLinear(128));  // (1, 0)
-  EXPECT_EQ(g.w[0], srgb8ToLinear(0));    // (0, 0)
+  EXPECT_EQ(g.x[0], srgb8ToLinear(255));                           // (i0, j1) = (0, 1)
+  EXPECT_EQ(g.y[0], srgb8ToLinear(64));                            // (1, 1)
+  EXPECT_EQ(g.z[0], srgb8ToLinear(128));                           // (1, 0)
+  EXPECT_EQ(g.w[0], srgb8ToLinear(0));                             // (0, 0)
   const auto a = textureGather(st, cs, V2Q{Q(0.5f), Q(0.5f)}, 3);  // alpha stays linear
   EXPECT_EQ(glm::vec4(a.x[0], a.y[0], a.z[0], a.w[0]),
             glm::vec4(128.0f / 255.0f, 0.0f, 1.0f, 1.0f));
@@ -499,14 +503,13 @@ TEST(Sampler, PrecisionBitsApplyToCubeAnd3D) {
   s.mipmapMode = MipmapMode::none;
   s.subTexelPrecisionBits = 8;
   std::array<std::vector<std::vector<glm::vec4>>, 6> faces;
-  for (auto& f : faces)
-    f = {{glm::vec4(0.0f), glm::vec4(1.0f), glm::vec4(0.0f), glm::vec4(1.0f)}};
+  for (auto& f : faces) f = {{glm::vec4(0.0f), glm::vec4(1.0f), glm::vec4(0.0f), glm::vec4(1.0f)}};
   const TextureCube cube = TextureCube::fromLevels(TexelFormat::rgba32f, faces, 2);
   // +Z face, s_face = 0.5 * 0.1 + 0.5 = 0.55: u - 0.5 = 0.6 -> 153.6 / 256 -> 154 / 256.
   const glm::vec<3, Q> dir{Q(0.1f), Q(0.0f), Q(1.0f)};
   EXPECT_EQ(textureLod(cube, s, dir, Q(0.0f)).x[0], 154.0f / 256.0f);
-  const Texture3D vol = Texture3D::fromLevels(
-      TexelFormat::rgba32f, {{glm::vec4(0.0f), glm::vec4(1.0f)}}, 2, 1, 1);
+  const Texture3D vol =
+      Texture3D::fromLevels(TexelFormat::rgba32f, {{glm::vec4(0.0f), glm::vec4(1.0f)}}, 2, 1, 1);
   Sampler3D s3;
   s3.sampler = s;
   s3.addressModeW = AddressMode::clampToEdge;
@@ -630,10 +633,9 @@ TEST(SamplerMipFilter, AreaAveragesOddSizesExactly) {
   EXPECT_FLOAT_EQ(box.texel(1, 1, 0).x, 2.5f);
   // 3 -> 1: the mean of all three (box: the first two).
   const float three[3] = {0.0f, 0.3f, 0.9f};
-  EXPECT_FLOAT_EQ(Texture2D::fromPixels(3, 1, 1, 4, three, false, true, MipFilter::area)
-                      .texel(1, 0, 0)
-                      .x,
-                  0.4f);
+  EXPECT_FLOAT_EQ(
+      Texture2D::fromPixels(3, 1, 1, 4, three, false, true, MipFilter::area).texel(1, 0, 0).x,
+      0.4f);
   // Even sizes: the same weights as the box filter.
   std::mt19937 rng(9);
   std::vector<uint8_t> img(16 * 8 * 4);
@@ -644,7 +646,8 @@ TEST(SamplerMipFilter, AreaAveragesOddSizesExactly) {
     for (int y = 0; y < b8.height(l); ++y)
       for (int x = 0; x < b8.width(l); ++x)
         for (int c = 0; c < 4; ++c)
-          EXPECT_NEAR(a8.texel(l, x, y)[c], b8.texel(l, x, y)[c], 1e-6f) << l << " " << x << " " << y;
+          EXPECT_NEAR(a8.texel(l, x, y)[c], b8.texel(l, x, y)[c], 1e-6f)
+              << l << " " << x << " " << y;
 }
 
 TEST(SamplerMipFilter, Lanczos3Weights) {
@@ -661,7 +664,7 @@ TEST(SamplerMipFilter, Lanczos3Weights) {
   px[16] = 1.0f;
   Texture2D t = Texture2D::fromPixels(32, 1, 1, 4, px.data(), false, true, MipFilter::lanczos3);
   EXPECT_NEAR(t.texel(1, 8, 0).x, L(-0.25) / sum, 1e-7);
-  EXPECT_NEAR(t.texel(1, 7, 0).x, L(0.75) / sum, 1e-7);  // texel 16 seen from centre 15
+  EXPECT_NEAR(t.texel(1, 7, 0).x, L(0.75) / sum, 1e-7);   // texel 16 seen from centre 15
   EXPECT_NEAR(t.texel(1, 9, 0).x, L(-1.25) / sum, 1e-7);  // a negative lobe
   EXPECT_LT(t.texel(1, 9, 0).x, 0.0f);
   // Weights sum to 1 (a constant stays constant, edges included) and a linear ramp stays linear

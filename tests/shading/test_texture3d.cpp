@@ -24,7 +24,8 @@ Texture3D indexVolume(int w, int h, int d) {
     std::vector<glm::vec4> px;
     for (int z = 0; z < ld; ++z)
       for (int y = 0; y < lh; ++y)
-        for (int x = 0; x < lw; ++x) px.push_back(glm::vec4(float(x), float(y), float(z), float(l)));
+        for (int x = 0; x < lw; ++x)
+          px.push_back(glm::vec4(float(x), float(y), float(z), float(l)));
     levels.push_back(px);
     lw = std::max(1, lw / 2), lh = std::max(1, lh / 2), ld = std::max(1, ld / 2);
   }

@@ -63,11 +63,16 @@ GLenum glFilter(Filter f, MipmapMode m) {
 }
 GLenum glWrap(AddressMode a) {
   switch (a) {
-    case AddressMode::clampToEdge: return GL_CLAMP_TO_EDGE;
-    case AddressMode::mirroredRepeat: return GL_MIRRORED_REPEAT;
-    case AddressMode::clampToBorder: return GL_CLAMP_TO_BORDER;
-    case AddressMode::mirrorClampToEdge: return GL_MIRROR_CLAMP_TO_EDGE;
-    default: return GL_REPEAT;
+    case AddressMode::clampToEdge:
+      return GL_CLAMP_TO_EDGE;
+    case AddressMode::mirroredRepeat:
+      return GL_MIRRORED_REPEAT;
+    case AddressMode::clampToBorder:
+      return GL_CLAMP_TO_BORDER;
+    case AddressMode::mirrorClampToEdge:
+      return GL_MIRROR_CLAMP_TO_EDGE;
+    default:
+      return GL_REPEAT;
   }
 }
 
@@ -96,10 +101,18 @@ SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSetting
   m.settings.convention = Convention::gl;
   const char* fs = nullptr;
   switch (m.settings.view) {
-    case scene::View::basecolor: fs = kBaseColorFS; break;
-    case scene::View::uv: fs = kUvFS; break;
-    case scene::View::primitive: fs = kPrimitiveFS; break;
-    case scene::View::depth: fs = kDepthFS; break;
+    case scene::View::basecolor:
+      fs = kBaseColorFS;
+      break;
+    case scene::View::uv:
+      fs = kUvFS;
+      break;
+    case scene::View::primitive:
+      fs = kPrimitiveFS;
+      break;
+    case scene::View::depth:
+      fs = kDepthFS;
+      break;
     default:
       throw std::invalid_argument(std::string("SceneGL: no GL counterpart for view ") +
                                   scene::viewName(m.settings.view));
@@ -116,15 +129,19 @@ SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSetting
   static const scene::Material defaultMaterial;
   for (const scene::DrawItem& item : sc.draws) {
     const scene::Primitive& p = sc.meshes[size_t(item.mesh)].primitives[size_t(item.primitive)];
-    const scene::Material& mat = p.material >= 0 ? sc.materials[size_t(p.material)] : defaultMaterial;
-    // Interleaved position, uv (of the base colour texture's set, or set 0 for the uv view), colour.
-    const int set = m.settings.view == scene::View::uv ? 0 : scene::textureCoordSet(mat.baseColorTexture);
+    const scene::Material& mat =
+        p.material >= 0 ? sc.materials[size_t(p.material)] : defaultMaterial;
+    // Interleaved position, uv (of the base colour texture's set, or set 0 for the uv view),
+    // colour.
+    const int set =
+        m.settings.view == scene::View::uv ? 0 : scene::textureCoordSet(mat.baseColorTexture);
     std::vector<float> v;
     v.reserve(p.positions.size() * 9);
     for (size_t i = 0; i < p.positions.size(); ++i) {
       glm::vec2 uv = i < p.texcoords[set].size() ? p.texcoords[set][i] : glm::vec2(0.0f);
       glm::vec4 c = i < p.colors.size() ? p.colors[i] : glm::vec4(1.0f);
-      v.insert(v.end(), {p.positions[i].x, p.positions[i].y, p.positions[i].z, uv.x, uv.y, c.x, c.y, c.z, c.w});
+      v.insert(v.end(), {p.positions[i].x, p.positions[i].y, p.positions[i].z, uv.x, uv.y, c.x, c.y,
+                         c.z, c.w});
     }
     MeshDesc md;
     md.vertices = v.data();
@@ -137,8 +154,9 @@ SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSetting
     d.mesh = gl.mesh(md);
     m.meshes.push_back(d.mesh);
     d.mvp = viewProj * item.world;
-    d.uvTransform = m.settings.view == scene::View::uv ? glm::mat3(1.0f)
-                                                         : scene::textureTransformMatrix(mat.baseColorTexture);
+    d.uvTransform = m.settings.view == scene::View::uv
+                        ? glm::mat3(1.0f)
+                        : scene::textureTransformMatrix(mat.baseColorTexture);
     d.factor = mat.baseColorFactor;
     const scene::TextureRef& ref = mat.baseColorTexture;
     if (m.settings.view == scene::View::basecolor && ref.valid() &&
@@ -187,7 +205,8 @@ SceneGL::~SceneGL() {
 
 void SceneGL::render() {
   Impl& m = *impl_;
-  const float black[4] = {0.0f, 0.0f, 0.0f, m.settings.view == scene::View::primitive ? 0.0f : 1.0f};
+  const float black[4] = {0.0f, 0.0f, 0.0f,
+                          m.settings.view == scene::View::primitive ? 0.0f : 1.0f};
   m.gl.clear(m.framebuffer, black, 1.0f);
   for (const Impl::Draw& d : m.draws) {
     m.gl.setUniformMat4(m.program, "mvp", &d.mvp[0][0]);

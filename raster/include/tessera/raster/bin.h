@@ -44,11 +44,11 @@ struct VertexStageOutput {
 /// What one chunk of triangles became.
 struct SetupChunk {
   std::vector<TriangleSetup> triangles;
-  std::vector<float> varyings;         // 3 * stride floats per set-up triangle
-  std::vector<uint32_t> binOffset;     // per tile + 1: range of binItems
-  std::vector<uint32_t> binItems;      // indices into `triangles`, submission order
-  uint32_t clipped = 0;                // input triangles that needed clipping
-  uint32_t dropped = 0;                // input triangles with non-finite positions
+  std::vector<float> varyings;      // 3 * stride floats per set-up triangle
+  std::vector<uint32_t> binOffset;  // per tile + 1: range of binItems
+  std::vector<uint32_t> binItems;   // indices into `triangles`, submission order
+  uint32_t clipped = 0;             // input triangles that needed clipping
+  uint32_t dropped = 0;             // input triangles with non-finite positions
 };
 
 /// Per-draw parameters of primitive assembly and setup.
@@ -75,8 +75,8 @@ void classifyVertices(const AssemblyParams& params, const VertexStageOutput& ver
 
 /// Clips, sets up and bins triangles [first, first + count) of `vertices`.
 void assembleChunk(const AssemblyParams& params, const VertexStageOutput& vertices,
-                   const VertexClipData& clip, uint32_t first, uint32_t count,
-                   const TileGrid& grid, SetupChunk& out);
+                   const VertexClipData& clip, uint32_t first, uint32_t count, const TileGrid& grid,
+                   SetupChunk& out);
 
 /// Input assembly: expands a topology (and an optional index buffer) into a triangle list in
 /// `out` (replacing its contents). Throws std::invalid_argument when an index is not below

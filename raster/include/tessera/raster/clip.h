@@ -11,9 +11,9 @@
 // Triangles crossing w = 0 (a vertex behind the eye) are handled by the near/w planes: the part in
 // front of the eye is kept and no pixel is lost or added.
 //
-// Each new vertex is computed from the edge's inside vertex towards its outside vertex, whatever the
-// edge's direction in the triangle, so that two triangles sharing a clipped edge get bit-identical
-// new vertices and the mesh stays watertight after clipping.
+// Each new vertex is computed from the edge's inside vertex towards its outside vertex, whatever
+// the edge's direction in the triangle, so that two triangles sharing a clipped edge get
+// bit-identical new vertices and the mesh stays watertight after clipping.
 #pragma once
 
 #include <cstdint>

@@ -26,14 +26,22 @@ template <class T>
 inline qbool_for<T> depthCompare(CompareOp op, T fragment, T stored) {
   using B = qbool_for<T>;
   switch (op) {
-    case CompareOp::never: return B(false);
-    case CompareOp::less: return fragment < stored;
-    case CompareOp::equal: return fragment == stored;
-    case CompareOp::lessOrEqual: return fragment <= stored;
-    case CompareOp::greater: return fragment > stored;
-    case CompareOp::notEqual: return fragment != stored;
-    case CompareOp::greaterOrEqual: return fragment >= stored;
-    case CompareOp::always: return B(true);
+    case CompareOp::never:
+      return B(false);
+    case CompareOp::less:
+      return fragment < stored;
+    case CompareOp::equal:
+      return fragment == stored;
+    case CompareOp::lessOrEqual:
+      return fragment <= stored;
+    case CompareOp::greater:
+      return fragment > stored;
+    case CompareOp::notEqual:
+      return fragment != stored;
+    case CompareOp::greaterOrEqual:
+      return fragment >= stored;
+    case CompareOp::always:
+      return B(true);
   }
   return B(false);
 }
@@ -46,20 +54,34 @@ inline glm::vec<4, T> blendFactor(BlendFactor f, const glm::vec<4, T>& s, const 
   using V = glm::vec<4, T>;
   const T one(1.0f);
   switch (f) {
-    case BlendFactor::zero: return V(T(0.0f));
-    case BlendFactor::one: return V(one);
-    case BlendFactor::srcColor: return s;
-    case BlendFactor::oneMinusSrcColor: return V(one - s.x, one - s.y, one - s.z, one - s.w);
-    case BlendFactor::dstColor: return d;
-    case BlendFactor::oneMinusDstColor: return V(one - d.x, one - d.y, one - d.z, one - d.w);
-    case BlendFactor::srcAlpha: return V(s.w);
-    case BlendFactor::oneMinusSrcAlpha: return V(one - s.w);
-    case BlendFactor::dstAlpha: return V(d.w);
-    case BlendFactor::oneMinusDstAlpha: return V(one - d.w);
-    case BlendFactor::constantColor: return c;
-    case BlendFactor::oneMinusConstantColor: return V(one - c.x, one - c.y, one - c.z, one - c.w);
-    case BlendFactor::constantAlpha: return V(c.w);
-    case BlendFactor::oneMinusConstantAlpha: return V(one - c.w);
+    case BlendFactor::zero:
+      return V(T(0.0f));
+    case BlendFactor::one:
+      return V(one);
+    case BlendFactor::srcColor:
+      return s;
+    case BlendFactor::oneMinusSrcColor:
+      return V(one - s.x, one - s.y, one - s.z, one - s.w);
+    case BlendFactor::dstColor:
+      return d;
+    case BlendFactor::oneMinusDstColor:
+      return V(one - d.x, one - d.y, one - d.z, one - d.w);
+    case BlendFactor::srcAlpha:
+      return V(s.w);
+    case BlendFactor::oneMinusSrcAlpha:
+      return V(one - s.w);
+    case BlendFactor::dstAlpha:
+      return V(d.w);
+    case BlendFactor::oneMinusDstAlpha:
+      return V(one - d.w);
+    case BlendFactor::constantColor:
+      return c;
+    case BlendFactor::oneMinusConstantColor:
+      return V(one - c.x, one - c.y, one - c.z, one - c.w);
+    case BlendFactor::constantAlpha:
+      return V(c.w);
+    case BlendFactor::oneMinusConstantAlpha:
+      return V(one - c.w);
     case BlendFactor::srcAlphaSaturate: {
       T f3 = min(s.w, one - d.w);
       return V(f3, f3, f3, one);
@@ -71,11 +93,16 @@ inline glm::vec<4, T> blendFactor(BlendFactor f, const glm::vec<4, T>& s, const 
 template <class T>
 inline T blendOp(BlendOp op, T s, T sf, T d, T df) {
   switch (op) {
-    case BlendOp::add: return s * sf + d * df;
-    case BlendOp::subtract: return s * sf - d * df;
-    case BlendOp::reverseSubtract: return d * df - s * sf;
-    case BlendOp::min: return min(s, d);
-    case BlendOp::max: return max(s, d);
+    case BlendOp::add:
+      return s * sf + d * df;
+    case BlendOp::subtract:
+      return s * sf - d * df;
+    case BlendOp::reverseSubtract:
+      return d * df - s * sf;
+    case BlendOp::min:
+      return min(s, d);
+    case BlendOp::max:
+      return max(s, d);
   }
   return s;
 }
@@ -176,7 +203,8 @@ inline void mergeColor(Format f, const BlendState& b, const glm::vec<4, T>& colo
   out.w.store(o[3]);
   for (int lane = 0; lane < 4; ++lane) {
     if (!((mask >> lane) & 1u)) continue;
-    encodePixel(f, glm::vec4(o[0][lane], o[1][lane], o[2][lane], o[3][lane]), b.writeMask, px[lane]);
+    encodePixel(f, glm::vec4(o[0][lane], o[1][lane], o[2][lane], o[3][lane]), b.writeMask,
+                px[lane]);
   }
 }
 

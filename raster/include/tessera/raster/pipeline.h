@@ -149,10 +149,10 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
     if (!hsr) {
       forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t) {
         const float* v = vary + t.varyings;
-        rasterizeTriangle<T>(t, area, rowsOf, [&](int32_t qx, int32_t qy, unsigned mask,
-                                                  const QuadRows& rows) {
-          shader.shade(t, v, qx, qy, mask, rows, stats);
-        });
+        rasterizeTriangle<T>(t, area, rowsOf,
+                             [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
+                               shader.shade(t, v, qx, qy, mask, rows, stats);
+                             });
       });
       return;
     }
@@ -167,10 +167,10 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
     owners.clear();
     forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t k) {
       owners.push_back({&t, vary + t.varyings});
-      rasterizeTriangle<T>(t, area, rowsOf, [&](int32_t qx, int32_t qy, unsigned mask,
-                                                const QuadRows& rows) {
-        shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy, stats);
-      });
+      rasterizeTriangle<T>(t, area, rowsOf,
+                           [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
+                             shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy, stats);
+                           });
     });
     if (!plan.target.color) return;  // depth only: nothing to shade
     // Pass 2: every quad of the tile, once per triangle that owns some of its pixels, on exactly

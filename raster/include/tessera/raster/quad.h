@@ -7,7 +7,8 @@
 //      edge are bounded by 7 (|dx| + |dy|) < 2^28 there).
 //   2. Each quad with at least one covered pixel is shaded on all four lanes: the uncovered ones
 //      are helper lanes.
-//   3. Early depth (when the functor allows it), perspective-correct varyings, the fragment functor,
+//   3. Early depth (when the functor allows it), perspective-correct varyings, the fragment
+//   functor,
 //      late depth, blending and the write to the target.
 // The lane type T decides SIMD or scalar; the arithmetic is identical.
 #pragma once
@@ -118,8 +119,8 @@ class QuadShader {
   static constexpr bool kLateDepth = fsDiscards<FS>() || fsWritesDepth<FS>();
   static constexpr uint32_t kStride = sizeof(VT) / sizeof(T);
 
-  QuadShader(const ShadeState& st, const FS& fs, const TargetView& tv, Trace* trace,
-             int32_t traceX, int32_t traceY)
+  QuadShader(const ShadeState& st, const FS& fs, const TargetView& tv, Trace* trace, int32_t traceX,
+             int32_t traceY)
       : st_(st), fs_(fs), tv_(tv), trace_(trace), traceX_(traceX), traceY_(traceY) {}
 
   /// Shades the quad with top-left (window) pixel (qx, qy); `mask` = covered lanes. With
@@ -192,9 +193,10 @@ class QuadShader {
     unsigned live = mask;
     unsigned killed = frag.killed.bits();
     if constexpr (!fsDiscards<FS>()) {
-      if (killed) throw std::logic_error(
-          "fragment functor called discard() without declaring `static constexpr bool discards "
-          "= true` (needed to disable early depth)");
+      if (killed)
+        throw std::logic_error(
+            "fragment functor called discard() without declaring `static constexpr bool discards "
+            "= true` (needed to disable early depth)");
     }
     live &= ~killed;
     T fragDepth = z;
@@ -205,7 +207,8 @@ class QuadShader {
       }
       if (depthTest) {
         depthPass = live & depthCompare(st_.depth.compareOp, fragDepth, stored).bits();
-        if (st_.depth.writeEnable && depthPass) storeDepth(rows, qx, fragDepth, stored, depthPass, full);
+        if (st_.depth.writeEnable && depthPass)
+          storeDepth(rows, qx, fragDepth, stored, depthPass, full);
       }
     }
     if constexpr (Trace::enabled) {
@@ -277,7 +280,8 @@ class QuadShader {
   void storeDepth(const QuadRows& rows, int32_t qx, T z, T stored, unsigned mask, bool full) const {
     if (full) {
       // The tile owns all four pixels: write back the old values where the mask is clear.
-      select(qbool_for<T>::fromBits(mask), z, stored).store2x2(rows.depth[0] + qx, rows.depth[1] + qx);
+      select(qbool_for<T>::fromBits(mask), z, stored)
+          .store2x2(rows.depth[0] + qx, rows.depth[1] + qx);
       return;
     }
     alignas(16) float zs[4];
@@ -292,9 +296,7 @@ class QuadShader {
     if (tv_.format == Format::rgba8Unorm && !st_.blend.enable && st_.blend.writeMask == RGBA) {
       // UNORM8 in lanes: round(clamp(c, 0, 1) * 255), as floatToUnorm8 (NaN -> 0 through max's
       // operand order), packed R lowest.
-      auto unorm = [](T v) {
-        return toInt(min(max(v, T(0.0f)), T(1.0f)) * T(255.0f) + T(0.5f));
-      };
+      auto unorm = [](T v) { return toInt(min(max(v, T(0.0f)), T(1.0f)) * T(255.0f) + T(0.5f)); };
       I px = unorm(c.x) | (unorm(c.y) << 8) | (unorm(c.z) << 16) | (unorm(c.w) << 24);
       auto* r0 = reinterpret_cast<uint32_t*>(rows.color[0]) + qx;
       auto* r1 = reinterpret_cast<uint32_t*>(rows.color[1]) + qx;
@@ -321,8 +323,8 @@ class QuadShader {
     if (dx < 0 || dx > 1 || dy < 0 || dy > 1) return -1;
     return int(dx + 2 * dy);
   }
-  void traceEarly(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered, T z,
-                  T stored, unsigned pass) {
+  void traceEarly(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered, T z, T stored,
+                  unsigned pass) {
     int lane = traceLane(qx, qy);
     if (lane < 0 || !((covered >> lane) & 1u) || ((pass >> lane) & 1u)) return;
     // Rejected by early depth: the functor will not run for this quad's lane.
@@ -334,9 +336,9 @@ class QuadShader {
     r.depthPassed = false;
     trace_->fragments.push_back(std::move(r));
   }
-  void traceShaded(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered,
-                   unsigned mask, unsigned killed, unsigned depthPass, T depth,
-                   T stored, const T* values, const glm::vec<4, T>& color) {
+  void traceShaded(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered, unsigned mask,
+                   unsigned killed, unsigned depthPass, T depth, T stored, const T* values,
+                   const glm::vec<4, T>& color) {
     int lane = traceLane(qx, qy);
     if (lane < 0 || !((mask >> lane) & 1u)) return;
     FragmentRecord r = baseRecord(t, qx, qy, lane, covered);

@@ -73,10 +73,10 @@ struct TriangleSetup {
   int32_t refX, refY;
   float l1r, l2r;
   float l1x, l1y, l2x, l2y;
-  float z0, dz1, dz2;   // window depth: z = z0 + l1 dz1 + l2 dz2 (screen-linear)
-  float q0, q1, q2;     // 1 / w at the vertices (perspective correction)
+  float z0, dz1, dz2;  // window depth: z = z0 + l1 dz1 + l2 dz2 (screen-linear)
+  float q0, q1, q2;    // 1 / w at the vertices (perspective correction)
   uint32_t primitiveId;
-  uint32_t varyings;    // offset of [v0 | v1 - v0 | v2 - v0] in the chunk's varying storage
+  uint32_t varyings;  // offset of [v0 | v1 - v0 | v2 - v0] in the chunk's varying storage
   bool frontFacing;
 };
 

@@ -15,7 +15,8 @@ namespace tessera {
 /// Window-coordinate and clip-space conventions.
 ///  - vulkan: clip-space depth 0..1, window origin upper-left (y down), the top-left fill rule owns
 ///    the picture's top and left edges.
-///  - gl: clip-space depth -1..1, window origin lower-left (y up), the same rule applied in GL window
+///  - gl: clip-space depth -1..1, window origin lower-left (y up), the same rule applied in GL
+///  window
 ///    coordinates owns the picture's left and bottom edges (as Mesa llvmpipe does).
 /// Either way, row 0 of a RenderTarget is the top row of the picture.
 enum class Convention { vulkan, gl };

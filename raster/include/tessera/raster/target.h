@@ -1,7 +1,7 @@
 // Render targets: the images the output merger writes.
 //
-// Storage is row-major with row 0 the top row of the picture, in both conventions (the pipeline maps
-// GL's bottom-up window rows onto it). Colour formats follow Vulkan's:
+// Storage is row-major with row 0 the top row of the picture, in both conventions (the pipeline
+// maps GL's bottom-up window rows onto it). Colour formats follow Vulkan's:
 //   rgba8Unorm   8 bits per channel, c / 255
 //   rgba8Srgb    8 bits per channel, sRGB-encoded RGB (encoded on write, decoded for blending),
 //                linear alpha
@@ -89,8 +89,8 @@ struct Framebuffer {
 /// .tif, ...). 8-bit targets are written as 8-bit data to 8-bit formats (PNG) and as floats c / 255
 /// to float formats (EXR, HDR); float targets as float (half for rgba16Float); writing a float
 /// target to an 8-bit file clamps and rounds (no sRGB encoding: use the rgba8Srgb format for
-/// that). HDR files hold RGB only: alpha is dropped. Writes to a temporary file and renames it, so a failure never
-/// leaves a partial file. Throws std::runtime_error naming the path on failure.
+/// that). HDR files hold RGB only: alpha is dropped. Writes to a temporary file and renames it, so
+/// a failure never leaves a partial file. Throws std::runtime_error naming the path on failure.
 void writeImage(const ColorTarget& target, const std::string& path);
 
 }  // namespace tessera

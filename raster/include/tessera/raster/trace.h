@@ -21,23 +21,23 @@ struct NoTrace {
 
 /// What happened to one fragment at the traced pixel.
 struct FragmentRecord {
-  uint32_t drawIndex = 0;      // PixelTrace::drawIndex when the fragment was recorded
-  uint32_t primitiveId = 0;    // gl_PrimitiveID
+  uint32_t drawIndex = 0;    // PixelTrace::drawIndex when the fragment was recorded
+  uint32_t primitiveId = 0;  // gl_PrimitiveID
   bool frontFacing = true;
   // The 2x2 quad the fragment was shaded in, in window coordinates of the convention.
   int32_t quadX = 0, quadY = 0;
-  int lane = 0;                // 0..3, see lanes.h
-  unsigned coverageMask = 0;   // covered lanes of the quad (the others were helper lanes)
-  float depth = 0.0f;          // the fragment's depth (after gl_FragDepth, if written)
-  float storedDepth = 0.0f;    // the depth buffer's value it was tested against
+  int lane = 0;               // 0..3, see lanes.h
+  unsigned coverageMask = 0;  // covered lanes of the quad (the others were helper lanes)
+  float depth = 0.0f;         // the fragment's depth (after gl_FragDepth, if written)
+  float storedDepth = 0.0f;   // the depth buffer's value it was tested against
   bool depthTested = false;
-  bool earlyDepth = false;     // tested before the fragment functor ran
-  bool depthPassed = true;     // true when there was no depth test
-  bool shaded = false;         // the fragment functor ran (false: rejected by early depth)
+  bool earlyDepth = false;  // tested before the fragment functor ran
+  bool depthPassed = true;  // true when there was no depth test
+  bool shaded = false;      // the fragment functor ran (false: rejected by early depth)
   bool discarded = false;
-  bool written = false;        // reached the colour target
-  std::vector<float> varyings; // the interpolated inputs of this lane, as floats
-  glm::vec4 color{0.0f};       // the functor's output for this lane
+  bool written = false;         // reached the colour target
+  std::vector<float> varyings;  // the interpolated inputs of this lane, as floats
+  glm::vec4 color{0.0f};        // the functor's output for this lane
   /// Internal: during hidden-surface removal, the fragment that currently owns the pixel.
   bool pendingWinner = false;
 };

@@ -1,4 +1,5 @@
-// Screen-space derivatives: differences between the lanes of a quad, exactly as a GPU computes them.
+// Screen-space derivatives: differences between the lanes of a quad, exactly as a GPU computes
+// them.
 //
 // Lanes 0 1 / 2 3 are the pixels (x, y), (x+1, y), (x, y+1), (x+1, y+1) in window coordinates
 // (lanes.h), so
@@ -19,58 +20,40 @@
 namespace tessera {
 
 template <class T>
-  requires is_quad_lane_v<T>
-inline T dFdxFine(T v) {
-  return shuffle<1, 1, 3, 3>(v) - shuffle<0, 0, 2, 2>(v);
-}
+requires is_quad_lane_v<T>
+inline T dFdxFine(T v) { return shuffle<1, 1, 3, 3>(v) - shuffle<0, 0, 2, 2>(v); }
 template <class T>
-  requires is_quad_lane_v<T>
-inline T dFdyFine(T v) {
-  return shuffle<2, 3, 2, 3>(v) - shuffle<0, 1, 0, 1>(v);
-}
+requires is_quad_lane_v<T>
+inline T dFdyFine(T v) { return shuffle<2, 3, 2, 3>(v) - shuffle<0, 1, 0, 1>(v); }
 template <class T>
-  requires is_quad_lane_v<T>
-inline T dFdxCoarse(T v) {
-  return shuffle<1, 1, 1, 1>(v) - shuffle<0, 0, 0, 0>(v);
-}
+requires is_quad_lane_v<T>
+inline T dFdxCoarse(T v) { return shuffle<1, 1, 1, 1>(v) - shuffle<0, 0, 0, 0>(v); }
 template <class T>
-  requires is_quad_lane_v<T>
-inline T dFdyCoarse(T v) {
-  return shuffle<2, 2, 2, 2>(v) - shuffle<0, 0, 0, 0>(v);
-}
+requires is_quad_lane_v<T>
+inline T dFdyCoarse(T v) { return shuffle<2, 2, 2, 2>(v) - shuffle<0, 0, 0, 0>(v); }
 template <class T>
-  requires is_quad_lane_v<T>
-inline T dFdx(T v) {
-  return dFdxFine(v);
-}
+requires is_quad_lane_v<T>
+inline T dFdx(T v) { return dFdxFine(v); }
 template <class T>
-  requires is_quad_lane_v<T>
-inline T dFdy(T v) {
-  return dFdyFine(v);
-}
+requires is_quad_lane_v<T>
+inline T dFdy(T v) { return dFdyFine(v); }
 template <class T>
-  requires is_quad_lane_v<T>
-inline T fwidth(T v) {
-  return abs(dFdx(v)) + abs(dFdy(v));
-}
+requires is_quad_lane_v<T>
+inline T fwidth(T v) { return abs(dFdx(v)) + abs(dFdy(v)); }
 template <class T>
-  requires is_quad_lane_v<T>
-inline T fwidthFine(T v) {
-  return abs(dFdxFine(v)) + abs(dFdyFine(v));
-}
+requires is_quad_lane_v<T>
+inline T fwidthFine(T v) { return abs(dFdxFine(v)) + abs(dFdyFine(v)); }
 template <class T>
-  requires is_quad_lane_v<T>
-inline T fwidthCoarse(T v) {
-  return abs(dFdxCoarse(v)) + abs(dFdyCoarse(v));
-}
+requires is_quad_lane_v<T>
+inline T fwidthCoarse(T v) { return abs(dFdxCoarse(v)) + abs(dFdyCoarse(v)); }
 
-#define TESSERA_DERIV_VEC(name)                                                \
-  template <glm::length_t L, typename T, glm::qualifier Q>                     \
-    requires is_quad_lane_v<T>                                                 \
-  inline glm::vec<L, T, Q> name(glm::vec<L, T, Q> const& v) {                  \
-    glm::vec<L, T, Q> r;                                                       \
-    for (glm::length_t i = 0; i < L; ++i) r[i] = name(v[i]);                   \
-    return r;                                                                  \
+#define TESSERA_DERIV_VEC(name)                               \
+  template <glm::length_t L, typename T, glm::qualifier Q>    \
+  requires is_quad_lane_v<T>                                  \
+  inline glm::vec<L, T, Q> name(glm::vec<L, T, Q> const& v) { \
+    glm::vec<L, T, Q> r;                                      \
+    for (glm::length_t i = 0; i < L; ++i) r[i] = name(v[i]);  \
+    return r;                                                 \
   }
 TESSERA_DERIV_VEC(dFdx)
 TESSERA_DERIV_VEC(dFdy)

@@ -26,7 +26,9 @@ inline int32_t select(bool m, int32_t a, int32_t b) { return m ? a : b; }
 inline int32_t bitsOf(float f) { return std::bit_cast<int32_t>(f); }
 inline float floatFromBits(int32_t i) { return std::bit_cast<float>(i); }
 inline float toFloat(int32_t i) { return float(i); }
-inline int32_t toInt(float f) { return (f >= -2147483648.0f && f < 2147483648.0f) ? int32_t(f) : INT32_MIN; }
+inline int32_t toInt(float f) {
+  return (f >= -2147483648.0f && f < 2147483648.0f) ? int32_t(f) : INT32_MIN;
+}
 // min/max with the lanes' operand order ((a < b) ? a : b), so float and lane code agree even on
 // signed zeros and NaN.
 inline float min(float a, float b) { return a < b ? a : b; }
@@ -170,15 +172,16 @@ inline T pow(T x, std::type_identity_t<T> y) {
   return r;
 }
 
-// --- Element-wise on vectors of lanes -------------------------------------------------------------
+// --- Element-wise on vectors of lanes
+// -------------------------------------------------------------
 
-#define TESSERA_VEC1(name)                                                     \
-  template <glm::length_t L, typename T, glm::qualifier Q>                     \
-    requires is_quad_lane_v<T>                                                 \
-  inline glm::vec<L, T, Q> name(glm::vec<L, T, Q> const& x) {                  \
-    glm::vec<L, T, Q> r;                                                       \
-    for (glm::length_t i = 0; i < L; ++i) r[i] = name(x[i]);                   \
-    return r;                                                                  \
+#define TESSERA_VEC1(name)                                    \
+  template <glm::length_t L, typename T, glm::qualifier Q>    \
+  requires is_quad_lane_v<T>                                  \
+  inline glm::vec<L, T, Q> name(glm::vec<L, T, Q> const& x) { \
+    glm::vec<L, T, Q> r;                                      \
+    for (glm::length_t i = 0; i < L; ++i) r[i] = name(x[i]);  \
+    return r;                                                 \
   }
 TESSERA_VEC1(floor)
 TESSERA_VEC1(ceil)
@@ -195,13 +198,13 @@ TESSERA_VEC1(log)
 #undef TESSERA_VEC1
 
 // Deterministic transcendentals for float vectors too (GLM's would call libm).
-#define TESSERA_VEC1F(name)                                                    \
-  template <glm::length_t L, typename T, glm::qualifier Q>                     \
-    requires std::is_same_v<T, float>                                          \
-  inline glm::vec<L, T, Q> name(glm::vec<L, T, Q> const& x) {                  \
-    glm::vec<L, T, Q> r;                                                       \
-    for (glm::length_t i = 0; i < L; ++i) r[i] = name(x[i]);                   \
-    return r;                                                                  \
+#define TESSERA_VEC1F(name)                                   \
+  template <glm::length_t L, typename T, glm::qualifier Q>    \
+  requires std::is_same_v<T, float>                           \
+  inline glm::vec<L, T, Q> name(glm::vec<L, T, Q> const& x) { \
+    glm::vec<L, T, Q> r;                                      \
+    for (glm::length_t i = 0; i < L; ++i) r[i] = name(x[i]);  \
+    return r;                                                 \
   }
 TESSERA_VEC1F(exp2)
 TESSERA_VEC1F(log2)
@@ -209,20 +212,20 @@ TESSERA_VEC1F(exp)
 TESSERA_VEC1F(log)
 #undef TESSERA_VEC1F
 
-#define TESSERA_VEC2(name)                                                     \
-  template <glm::length_t L, typename T, glm::qualifier Q>                     \
-    requires is_quad_lane_v<T>                                                 \
+#define TESSERA_VEC2(name)                                                                \
+  template <glm::length_t L, typename T, glm::qualifier Q>                                \
+  requires is_quad_lane_v<T>                                                              \
   inline glm::vec<L, T, Q> name(glm::vec<L, T, Q> const& x, glm::vec<L, T, Q> const& y) { \
-    glm::vec<L, T, Q> r;                                                       \
-    for (glm::length_t i = 0; i < L; ++i) r[i] = name(x[i], y[i]);             \
-    return r;                                                                  \
-  }                                                                            \
-  template <glm::length_t L, typename T, glm::qualifier Q>                     \
-    requires is_quad_lane_v<T>                                                 \
-  inline glm::vec<L, T, Q> name(glm::vec<L, T, Q> const& x, T y) {             \
-    glm::vec<L, T, Q> r;                                                       \
-    for (glm::length_t i = 0; i < L; ++i) r[i] = name(x[i], y);                \
-    return r;                                                                  \
+    glm::vec<L, T, Q> r;                                                                  \
+    for (glm::length_t i = 0; i < L; ++i) r[i] = name(x[i], y[i]);                        \
+    return r;                                                                             \
+  }                                                                                       \
+  template <glm::length_t L, typename T, glm::qualifier Q>                                \
+  requires is_quad_lane_v<T>                                                              \
+  inline glm::vec<L, T, Q> name(glm::vec<L, T, Q> const& x, T y) {                        \
+    glm::vec<L, T, Q> r;                                                                  \
+    for (glm::length_t i = 0; i < L; ++i) r[i] = name(x[i], y);                           \
+    return r;                                                                             \
   }
 TESSERA_VEC2(min)
 TESSERA_VEC2(max)
@@ -231,14 +234,14 @@ TESSERA_VEC2(pow)
 #undef TESSERA_VEC2
 
 template <glm::length_t L, typename T, glm::qualifier Q>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<L, T, Q> clamp(glm::vec<L, T, Q> const& x, T lo, T hi) {
   glm::vec<L, T, Q> r;
   for (glm::length_t i = 0; i < L; ++i) r[i] = clamp(x[i], lo, hi);
   return r;
 }
 template <glm::length_t L, typename T, glm::qualifier Q>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<L, T, Q> clamp(glm::vec<L, T, Q> const& x, glm::vec<L, T, Q> const& lo,
                                glm::vec<L, T, Q> const& hi) {
   glm::vec<L, T, Q> r;
@@ -246,14 +249,14 @@ inline glm::vec<L, T, Q> clamp(glm::vec<L, T, Q> const& x, glm::vec<L, T, Q> con
   return r;
 }
 template <glm::length_t L, typename T, glm::qualifier Q>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<L, T, Q> step(T edge, glm::vec<L, T, Q> const& x) {
   glm::vec<L, T, Q> r;
   for (glm::length_t i = 0; i < L; ++i) r[i] = step(edge, x[i]);
   return r;
 }
 template <glm::length_t L, typename T, glm::qualifier Q>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<L, T, Q> smoothstep(T e0, T e1, glm::vec<L, T, Q> const& x) {
   glm::vec<L, T, Q> r;
   for (glm::length_t i = 0; i < L; ++i) r[i] = smoothstep(e0, e1, x[i]);
@@ -261,7 +264,7 @@ inline glm::vec<L, T, Q> smoothstep(T e0, T e1, glm::vec<L, T, Q> const& x) {
 }
 /// Per-lane choice between two vectors (the vector form of a divergent branch).
 template <glm::length_t L, typename T, glm::qualifier Q>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<L, T, Q> select(qbool_for<T> m, glm::vec<L, T, Q> const& a,
                                 glm::vec<L, T, Q> const& b) {
   glm::vec<L, T, Q> r;
@@ -271,17 +274,13 @@ inline glm::vec<L, T, Q> select(qbool_for<T> m, glm::vec<L, T, Q> const& a,
 
 // Mixed lane/float arithmetic on vectors: GLM's operators deduce one T from both operands, so
 // `v * 0.5f` would not compile for a vector of lanes without these.
-#define TESSERA_VEC_SCALAR_OP(op)                                                          \
-  template <glm::length_t L, typename T, glm::qualifier Q>                                 \
-    requires is_quad_lane_v<T>                                                             \
-  inline glm::vec<L, T, Q> operator op(glm::vec<L, T, Q> const& v, float s) {              \
-    return v op T(s);                                                                      \
-  }                                                                                        \
-  template <glm::length_t L, typename T, glm::qualifier Q>                                 \
-    requires is_quad_lane_v<T>                                                             \
-  inline glm::vec<L, T, Q> operator op(float s, glm::vec<L, T, Q> const& v) {              \
-    return T(s) op v;                                                                      \
-  }
+#define TESSERA_VEC_SCALAR_OP(op)                                                                 \
+  template <glm::length_t L, typename T, glm::qualifier Q>                                        \
+  requires is_quad_lane_v<T>                                                                      \
+  inline glm::vec<L, T, Q> operator op(glm::vec<L, T, Q> const& v, float s) { return v op T(s); } \
+  template <glm::length_t L, typename T, glm::qualifier Q>                                        \
+  requires is_quad_lane_v<T>                                                                      \
+  inline glm::vec<L, T, Q> operator op(float s, glm::vec<L, T, Q> const& v) { return T(s) op v; }
 TESSERA_VEC_SCALAR_OP(*)
 TESSERA_VEC_SCALAR_OP(/)
 TESSERA_VEC_SCALAR_OP(+)

@@ -40,8 +40,8 @@ struct qbool {
   explicit qbool(__m128 v) : m(v) {}
   qbool(bool b) : m(_mm_castsi128_ps(_mm_set1_epi32(b ? -1 : 0))) {}
   static qbool fromBits(unsigned bits) {
-    return qbool(_mm_castsi128_ps(_mm_set_epi32(bits & 8 ? -1 : 0, bits & 4 ? -1 : 0,
-                                                bits & 2 ? -1 : 0, bits & 1 ? -1 : 0)));
+    return qbool(_mm_castsi128_ps(
+        _mm_set_epi32(bits & 8 ? -1 : 0, bits & 4 ? -1 : 0, bits & 2 ? -1 : 0, bits & 1 ? -1 : 0)));
   }
   /// Bit i set when lane i is true.
   unsigned bits() const { return unsigned(_mm_movemask_ps(m)); }
@@ -100,9 +100,15 @@ struct qint {
   friend qint operator>>(qint a, int n) { return qint(_mm_srai_epi32(a.v, n)); }
   qint& operator+=(qint o) { return *this = *this + o; }
   qint& operator-=(qint o) { return *this = *this - o; }
-  friend qbool operator<(qint a, qint b) { return qbool(_mm_castsi128_ps(_mm_cmplt_epi32(a.v, b.v))); }
-  friend qbool operator>(qint a, qint b) { return qbool(_mm_castsi128_ps(_mm_cmpgt_epi32(a.v, b.v))); }
-  friend qbool operator==(qint a, qint b) { return qbool(_mm_castsi128_ps(_mm_cmpeq_epi32(a.v, b.v))); }
+  friend qbool operator<(qint a, qint b) {
+    return qbool(_mm_castsi128_ps(_mm_cmplt_epi32(a.v, b.v)));
+  }
+  friend qbool operator>(qint a, qint b) {
+    return qbool(_mm_castsi128_ps(_mm_cmpgt_epi32(a.v, b.v)));
+  }
+  friend qbool operator==(qint a, qint b) {
+    return qbool(_mm_castsi128_ps(_mm_cmpeq_epi32(a.v, b.v)));
+  }
   friend qbool operator!=(qint a, qint b) { return !(a == b); }
   friend qbool operator<=(qint a, qint b) { return !(a > b); }
   friend qbool operator>=(qint a, qint b) { return !(a < b); }
@@ -172,7 +178,8 @@ inline qfloat sqrt(qfloat a) { return qfloat(_mm_sqrt_ps(a.v)); }
 inline qint toInt(qfloat a) {
   __m128i r = _mm_cvttps_epi32(a.v);
   __m128i nan = _mm_castps_si128(_mm_cmpunord_ps(a.v, a.v));
-  return qint(_mm_or_si128(_mm_andnot_si128(nan, r), _mm_and_si128(nan, _mm_set1_epi32(INT32_MIN))));
+  return qint(
+      _mm_or_si128(_mm_andnot_si128(nan, r), _mm_and_si128(nan, _mm_set1_epi32(INT32_MIN))));
 }
 inline qfloat toFloat(qint a) { return qfloat(_mm_cvtepi32_ps(a.v)); }
 inline qint bitsOf(qfloat a) { return qint(_mm_castps_si128(a.v)); }
@@ -341,7 +348,9 @@ struct qfloat {
   qfloat(float a, float b, float c, float d) : v{a, b, c, d} {}
   static qfloat load(const float* p) { return qfloat(p[0], p[1], p[2], p[3]); }
   void store(float* p) const { std::memcpy(p, v, sizeof v); }
-  static qfloat load2x2(const float* r0, const float* r1) { return qfloat(r0[0], r0[1], r1[0], r1[1]); }
+  static qfloat load2x2(const float* r0, const float* r1) {
+    return qfloat(r0[0], r0[1], r1[0], r1[1]);
+  }
   void store2x2(float* r0, float* r1) const {
     r0[0] = v[0];
     r0[1] = v[1];
@@ -380,11 +389,11 @@ struct qfloat {
   qfloat& operator-=(qfloat o) { return *this = *this - o; }
   qfloat& operator*=(qfloat o) { return *this = *this * o; }
   qfloat& operator/=(qfloat o) { return *this = *this / o; }
-#define TESSERA_CMP(op)                                                        \
-  friend qbool operator op(qfloat a, qfloat b) {                              \
-    qbool r;                                                                  \
-    for (int i = 0; i < 4; ++i) r.m[i] = detail::maskOf(a[i] op b[i]);        \
-    return r;                                                                 \
+#define TESSERA_CMP(op)                                                \
+  friend qbool operator op(qfloat a, qfloat b) {                       \
+    qbool r;                                                           \
+    for (int i = 0; i < 4; ++i) r.m[i] = detail::maskOf(a[i] op b[i]); \
+    return r;                                                          \
   }
   TESSERA_CMP(<)
   TESSERA_CMP(<=)
@@ -431,8 +440,7 @@ inline qfloat sqrt(qfloat a) {
 inline qint toInt(qfloat a) {
   qint r;
   // cvttps2dq semantics: out-of-range and NaN lanes give INT32_MIN.
-  TESSERA_LANEWISE((a[i] >= -2147483648.0f && a[i] < 2147483648.0f) ? int32_t(a[i])
-                                                                      : INT32_MIN);
+  TESSERA_LANEWISE((a[i] >= -2147483648.0f && a[i] < 2147483648.0f) ? int32_t(a[i]) : INT32_MIN);
   return r;
 }
 inline qfloat toFloat(qint a) {

@@ -146,8 +146,8 @@ struct AnisoFootprint {
   T rhoX, rhoY;
   T eta;
   T lambdaBase;
-  qint_for<T> samples;    // N, 1..16
-  qbool_for<T> alongX;    // the major axis is screen x
+  qint_for<T> samples;  // N, 1..16
+  qbool_for<T> alongX;  // the major axis is screen x
 };
 
 template <class T>
@@ -207,9 +207,15 @@ inline glm::vec<2, T> queryLod(const Sampler& s, T base, int levels) {
   const T d = min(max(lambda, T(0.0f)), T(float(levels - 1)));
   T level;
   switch (s.mipmapMode) {
-    case MipmapMode::none: level = T(0.0f); break;
-    case MipmapMode::nearest: level = ceil(d + T(0.5f)) - T(1.0f); break;
-    default: level = snapToBits(d, precisionBits(s.mipmapPrecisionBits)); break;
+    case MipmapMode::none:
+      level = T(0.0f);
+      break;
+    case MipmapMode::nearest:
+      level = ceil(d + T(0.5f)) - T(1.0f);
+      break;
+    default:
+      level = snapToBits(d, precisionBits(s.mipmapPrecisionBits));
+      break;
   }
   return glm::vec<2, T>(level, lambdaPrime);
 }
@@ -245,12 +251,12 @@ inline glm::vec<4, T> sample2DAniso(const Texture2D& tex, const Sampler& s, T u,
 /// lookup stays small enough to inline into the functor.
 template <class T>
 [[gnu::noinline]] glm::vec<4, T> sampleAnisotropic(const Texture2D& tex, const Sampler& s,
-                                                   const glm::vec<2, T>& uv, T dsdx, T dtdx,
-                                                   T dsdy, T dtdy, float bias, glm::ivec2 offset) {
-  const AnisoFootprint<T> f = anisotropicFootprint(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()),
-                                                   float(tex.height()));
-  return sample2DAniso(tex, s, uv.x, uv.y, biasAndClamp(s, f.lambdaBase, bias), f, dsdx, dtdx,
-                       dsdy, dtdy, offset);
+                                                   const glm::vec<2, T>& uv, T dsdx, T dtdx, T dsdy,
+                                                   T dtdy, float bias, glm::ivec2 offset) {
+  const AnisoFootprint<T> f =
+      anisotropicFootprint(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()), float(tex.height()));
+  return sample2DAniso(tex, s, uv.x, uv.y, biasAndClamp(s, f.lambdaBase, bias), f, dsdx, dtdx, dsdy,
+                       dtdy, offset);
 }
 
 /// A lookup with derivatives (texture, textureGrad): isotropic, or anisotropic when the sampler
@@ -305,7 +311,7 @@ inline glm::vec<4, T> gather(const Texture2D& tex, const Sampler& s, const glm::
 
 /// texture(sampler2D, P [, bias]): implicit LOD from the quad's derivatives of P.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> texture(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv,
                               float bias = 0.0f) {
   T dsdx, dtdx, dsdy, dtdy;
@@ -317,7 +323,7 @@ inline glm::vec<4, T> texture(const Texture2D& tex, const Sampler& s, const glm:
 /// texel coordinates of every level read (GLSL requires a constant offset in
 /// [-8, 7], gl_MinProgramTexelOffset..gl_MaxProgramTexelOffset; any value works here).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureOffset(const Texture2D& tex, const Sampler& s,
                                     const glm::vec<2, T>& uv, glm::ivec2 offset,
                                     float bias = 0.0f) {
@@ -329,7 +335,7 @@ inline glm::vec<4, T> textureOffset(const Texture2D& tex, const Sampler& s,
 /// textureLod(sampler2D, P, lod): explicit level of detail (the sampler's bias still applies,
 /// as in Vulkan). No derivatives, so never anisotropic.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureLod(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv,
                                  std::type_identity_t<T> lod) {
   T lambda = detail::biasAndClamp(s, lod, 0.0f);
@@ -338,7 +344,7 @@ inline glm::vec<4, T> textureLod(const Texture2D& tex, const Sampler& s, const g
 
 /// textureLodOffset(sampler2D, P, lod, offset).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureLodOffset(const Texture2D& tex, const Sampler& s,
                                        const glm::vec<2, T>& uv, std::type_identity_t<T> lod,
                                        glm::ivec2 offset) {
@@ -347,7 +353,7 @@ inline glm::vec<4, T> textureLodOffset(const Texture2D& tex, const Sampler& s,
 
 /// textureGrad(sampler2D, P, dPdx, dPdy): explicit derivatives, per lane.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureGrad(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv,
                                   const glm::vec<2, T>& dPdx, const glm::vec<2, T>& dPdy) {
   return detail::sampleWithDerivatives(tex, s, uv, dPdx.x, dPdx.y, dPdy.x, dPdy.y, 0.0f,
@@ -356,7 +362,7 @@ inline glm::vec<4, T> textureGrad(const Texture2D& tex, const Sampler& s, const 
 
 /// textureGradOffset(sampler2D, P, dPdx, dPdy, offset).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureGradOffset(const Texture2D& tex, const Sampler& s,
                                         const glm::vec<2, T>& uv, const glm::vec<2, T>& dPdx,
                                         const glm::vec<2, T>& dPdy, glm::ivec2 offset) {
@@ -368,7 +374,7 @@ inline glm::vec<4, T> textureGradOffset(const Texture2D& tex, const Sampler& s,
 /// (biased, before the min/max LOD clamp), as GLSL's textureQueryLod defines it. With
 /// anisotropic filtering, lambda_base is the anisotropic one (log2(rho_max / eta)).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<2, T> textureQueryLod(const Texture2D& tex, const Sampler& s,
                                       const glm::vec<2, T>& uv) {
   return detail::queryLod(s, detail::implicitLambda(tex, s, uv), tex.levels());
@@ -376,7 +382,7 @@ inline glm::vec<2, T> textureQueryLod(const Texture2D& tex, const Sampler& s,
 
 /// texelFetch(sampler2D, P, lod): one texel, no filtering; coordinates outside the level give 0.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> texelFetch(const Texture2D& tex, qint_for<T> x, qint_for<T> y, int lod) {
   alignas(16) float c[4][4];
   for (int lane = 0; lane < 4; ++lane) {
@@ -391,7 +397,7 @@ inline glm::vec<4, T> texelFetch(const Texture2D& tex, qint_for<T> x, qint_for<T
 
 /// texelFetchOffset(sampler2D, P, lod, offset): texelFetch at P + offset.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> texelFetchOffset(const Texture2D& tex, qint_for<T> x, qint_for<T> y, int lod,
                                        glm::ivec2 offset) {
   return texelFetch<T>(tex, x + qint_for<T>(offset.x), y + qint_for<T>(offset.y), lod);
@@ -402,7 +408,7 @@ inline glm::vec<4, T> texelFetchOffset(const Texture2D& tex, qint_for<T> x, qint
 /// (i0, j1), (i1, j1), (i1, j0), (i0, j0) as x, y, z, w. The sampler's address modes and border
 /// colour apply; its filters, LOD and anisotropy do not.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureGather(const Texture2D& tex, const Sampler& s,
                                     const glm::vec<2, T>& uv, int comp = 0) {
   return detail::gather(tex, s, uv, comp, glm::ivec2(0), nullptr);
@@ -411,7 +417,7 @@ inline glm::vec<4, T> textureGather(const Texture2D& tex, const Sampler& s,
 /// textureGatherOffset(sampler2D, P, offset [, comp]): the footprint moved by `offset` texels
 /// (GLSL: [-32, 31], gl_Min/MaxProgramTextureGatherOffset).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureGatherOffset(const Texture2D& tex, const Sampler& s,
                                           const glm::vec<2, T>& uv, glm::ivec2 offset,
                                           int comp = 0) {
@@ -421,11 +427,10 @@ inline glm::vec<4, T> textureGatherOffset(const Texture2D& tex, const Sampler& s
 /// textureGatherOffsets(sampler2D, P, offsets[4] [, comp]): texel k is (i0, j0) + offsets[k]
 /// (the spec's ConstOffsets form).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureGatherOffsets(const Texture2D& tex, const Sampler& s,
                                            const glm::vec<2, T>& uv,
-                                           const std::array<glm::ivec2, 4>& offsets,
-                                           int comp = 0) {
+                                           const std::array<glm::ivec2, 4>& offsets, int comp = 0) {
   return detail::gather(tex, s, uv, comp, glm::ivec2(0), offsets.data());
 }
 

@@ -1,8 +1,8 @@
 // Textures: images with mip chains, in the formats the pipeline samples.
 //
 // Storage keeps the source precision. 8-bit formats (R8, RG8, RGBA8, RGBA8 sRGB) are stored as four
-// bytes per texel (missing channels filled as Vulkan's "component substitution" says: 0 for G and B,
-// 1 for A); every wider format (R16/RGBA16 UNORM, R16F/RGBA16F, R32F/RGBA32F) is stored as four
+// bytes per texel (missing channels filled as Vulkan's "component substitution" says: 0 for G and
+// B, 1 for A); every wider format (R16/RGBA16 UNORM, R16F/RGBA16F, R32F/RGBA32F) is stored as four
 // floats per texel, which represent all of them exactly. sRGB-encoded texels are decoded to linear
 // before filtering (alpha is linear), as the Vulkan spec's "Texel Input Operations" require.
 //

@@ -134,11 +134,12 @@ inline glm::vec<4, T> sample3D(const Texture3D& tex, const Sampler3D& s, const g
 
 }  // namespace detail
 
-// --- Lookups (sampler3D) --------------------------------------------------------------------------
+// --- Lookups (sampler3D)
+// --------------------------------------------------------------------------
 
 /// texture(sampler3D, P [, bias]): implicit LOD from the quad's derivatives of P.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> texture(const Texture3D& tex, const Sampler3D& s, const glm::vec<3, T>& p,
                               float bias = 0.0f) {
   const T lambda =
@@ -149,7 +150,7 @@ inline glm::vec<4, T> texture(const Texture3D& tex, const Sampler3D& s, const gl
 /// textureOffset(sampler3D, P, offset [, bias]): `offset` added to the integer texel coordinates
 /// of every level read (docs/sampling.md, Offsets).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureOffset(const Texture3D& tex, const Sampler3D& s,
                                     const glm::vec<3, T>& p, glm::ivec3 offset, float bias = 0.0f) {
   const T lambda =
@@ -159,7 +160,7 @@ inline glm::vec<4, T> textureOffset(const Texture3D& tex, const Sampler3D& s,
 
 /// textureLodOffset(sampler3D, P, lod, offset).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureLodOffset(const Texture3D& tex, const Sampler3D& s,
                                        const glm::vec<3, T>& p, std::type_identity_t<T> lod,
                                        glm::ivec3 offset) {
@@ -168,7 +169,7 @@ inline glm::vec<4, T> textureLodOffset(const Texture3D& tex, const Sampler3D& s,
 
 /// textureGradOffset(sampler3D, P, dPdx, dPdy, offset).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureGradOffset(const Texture3D& tex, const Sampler3D& s,
                                         const glm::vec<3, T>& p, const glm::vec<3, T>& dPdx,
                                         const glm::vec<3, T>& dPdy, glm::ivec3 offset) {
@@ -178,7 +179,7 @@ inline glm::vec<4, T> textureGradOffset(const Texture3D& tex, const Sampler3D& s
 
 /// textureLod(sampler3D, P, lod).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureLod(const Texture3D& tex, const Sampler3D& s, const glm::vec<3, T>& p,
                                  std::type_identity_t<T> lod) {
   return detail::sample3D(tex, s, p, detail::biasAndClamp(s.sampler, lod, 0.0f));
@@ -186,7 +187,7 @@ inline glm::vec<4, T> textureLod(const Texture3D& tex, const Sampler3D& s, const
 
 /// textureGrad(sampler3D, P, dPdx, dPdy).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureGrad(const Texture3D& tex, const Sampler3D& s, const glm::vec<3, T>& p,
                                   const glm::vec<3, T>& dPdx, const glm::vec<3, T>& dPdy) {
   const T base = detail::lambdaBase3DLanes(tex, s.sampler, dPdx, dPdy);
@@ -195,7 +196,7 @@ inline glm::vec<4, T> textureGrad(const Texture3D& tex, const Sampler3D& s, cons
 
 /// textureQueryLod(sampler3D, P): x = level accessed, y = lambda' (as the 2D overload).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<2, T> textureQueryLod(const Texture3D& tex, const Sampler3D& s,
                                       const glm::vec<3, T>& p) {
   return detail::queryLod(s.sampler, detail::implicitLambda3D(tex, s.sampler, p), tex.levels());
@@ -204,7 +205,7 @@ inline glm::vec<2, T> textureQueryLod(const Texture3D& tex, const Sampler3D& s,
 /// texelFetch(sampler3D, P, lod): one texel, no filtering; coordinates outside the level (or a
 /// level outside the chain) give 0.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> texelFetch(const Texture3D& tex, qint_for<T> x, qint_for<T> y, qint_for<T> z,
                                  int lod) {
   alignas(16) float c[4][4];
@@ -220,7 +221,7 @@ inline glm::vec<4, T> texelFetch(const Texture3D& tex, qint_for<T> x, qint_for<T
 
 /// texelFetchOffset(sampler3D, P, lod, offset): texelFetch at P + offset.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> texelFetchOffset(const Texture3D& tex, qint_for<T> x, qint_for<T> y,
                                        qint_for<T> z, int lod, glm::ivec3 offset) {
   using I = qint_for<T>;

@@ -147,8 +147,8 @@ inline T cubeLambdaBaseLanes(const TextureCube& tex, const Sampler& s, const glm
                              const glm::vec<3, T>& dPdx, const glm::vec<3, T>& dPdy) {
   alignas(16) float r[4];
   for (int lane = 0; lane < 4; ++lane)
-    r[lane] = cubeLambdaBase(s, tex.size(), laneOf(dir, lane), laneOf(dPdx, lane),
-                             laneOf(dPdy, lane));
+    r[lane] =
+        cubeLambdaBase(s, tex.size(), laneOf(dir, lane), laneOf(dPdx, lane), laneOf(dPdy, lane));
   return T::load(r);
 }
 
@@ -185,11 +185,12 @@ inline glm::vec<2, T> queryLodFromBase(const Sampler& s, T base, int levels) {
 
 }  // namespace detail
 
-// --- Lookups (samplerCube) ------------------------------------------------------------------------
+// --- Lookups (samplerCube)
+// ------------------------------------------------------------------------
 
 /// texture(samplerCube, P [, bias]): implicit LOD from the quad's derivatives of the direction.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> texture(const TextureCube& tex, const CubeSampler& s,
                               const glm::vec<3, T>& dir, float bias = 0.0f) {
   const T lambda = detail::biasAndClamp(
@@ -197,7 +198,7 @@ inline glm::vec<4, T> texture(const TextureCube& tex, const CubeSampler& s,
   return detail::sampleCube(tex, s, dir, lambda);
 }
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> texture(const TextureCube& tex, const Sampler& s, const glm::vec<3, T>& dir,
                               float bias = 0.0f) {
   return texture(tex, CubeSampler{s, true}, dir, bias);
@@ -205,13 +206,13 @@ inline glm::vec<4, T> texture(const TextureCube& tex, const Sampler& s, const gl
 
 /// textureLod(samplerCube, P, lod): explicit LOD (the sampler's bias still applies, as in Vulkan).
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureLod(const TextureCube& tex, const CubeSampler& s,
                                  const glm::vec<3, T>& dir, std::type_identity_t<T> lod) {
   return detail::sampleCube(tex, s, dir, detail::biasAndClamp(s.sampler, lod, 0.0f));
 }
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureLod(const TextureCube& tex, const Sampler& s,
                                  const glm::vec<3, T>& dir, std::type_identity_t<T> lod) {
   return textureLod(tex, CubeSampler{s, true}, dir, lod);
@@ -219,7 +220,7 @@ inline glm::vec<4, T> textureLod(const TextureCube& tex, const Sampler& s,
 
 /// textureGrad(samplerCube, P, dPdx, dPdy): explicit derivatives of the direction, per lane.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureGrad(const TextureCube& tex, const CubeSampler& s,
                                   const glm::vec<3, T>& dir, const glm::vec<3, T>& dPdx,
                                   const glm::vec<3, T>& dPdy) {
@@ -227,7 +228,7 @@ inline glm::vec<4, T> textureGrad(const TextureCube& tex, const CubeSampler& s,
   return detail::sampleCube(tex, s, dir, detail::biasAndClamp(s.sampler, base, 0.0f));
 }
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<4, T> textureGrad(const TextureCube& tex, const Sampler& s,
                                   const glm::vec<3, T>& dir, const glm::vec<3, T>& dPdx,
                                   const glm::vec<3, T>& dPdy) {
@@ -236,7 +237,7 @@ inline glm::vec<4, T> textureGrad(const TextureCube& tex, const Sampler& s,
 
 /// textureQueryLod(samplerCube, P): x = the level accessed (see the 2D overload), y = lambda'.
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<2, T> textureQueryLod(const TextureCube& tex, const CubeSampler& s,
                                       const glm::vec<3, T>& dir) {
   return detail::queryLodFromBase(
@@ -244,7 +245,7 @@ inline glm::vec<2, T> textureQueryLod(const TextureCube& tex, const CubeSampler&
       tex.levels());
 }
 template <class T>
-  requires is_quad_lane_v<T>
+requires is_quad_lane_v<T>
 inline glm::vec<2, T> textureQueryLod(const TextureCube& tex, const Sampler& s,
                                       const glm::vec<3, T>& dir) {
   return textureQueryLod(tex, CubeSampler{s, true}, dir);

@@ -16,8 +16,9 @@ namespace tessera::glref {
 
 class SceneGL {
  public:
-  /// Supported views: basecolor, uv, primitive, depth. `settings.convention` is ignored (always GL);
-  /// the camera is resolved as tessera resolves it. Throws std::invalid_argument for other views.
+  /// Supported views: basecolor, uv, primitive, depth. `settings.convention` is ignored (always
+  /// GL); the camera is resolved as tessera resolves it. Throws std::invalid_argument for other
+  /// views.
   SceneGL(Context& gl, const scene::Scene& scene, const scene::RenderSettings& settings);
   ~SceneGL();
   /// Clears and draws the whole scene (no read-back, no glFinish).
