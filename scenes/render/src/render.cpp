@@ -232,6 +232,28 @@ struct BaseColorFS {
     frag.color = glm::vec<4, T>(c.x, c.y, c.z, T(1.0f));
   }
 };
+// Without COLOR_0 the colour is a constant 1: a primitive that has none is drawn with these
+// instead, which interpolate two floats rather than six. Same pixels (x * 1 == x).
+template <class T>
+struct UvOnlyVaryings {
+  glm::vec<2, T> uv;
+};
+struct BaseUvVS {
+  const DrawData* d;
+  UvOnlyVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
+    gl_Position = d->mvp * glm::vec4(d->prim->positions[i], 1.0f);
+    return {uvOf(*d->prim, d->base, i)};
+  }
+};
+struct BaseColorNoVertexColorFS {
+  const DrawData* d;
+  template <class T>
+  void operator()(const UvOnlyVaryings<T>& in, Fragment<T>& frag) const {
+    glm::vec<4, T> c(T(d->baseFactor.x), T(d->baseFactor.y), T(d->baseFactor.z), T(1.0f));
+    if (d->base.texture) c = c * texture(*d->base.texture, d->base.sampler, in.uv);
+    frag.color = glm::vec<4, T>(c.x, c.y, c.z, T(1.0f));
+  }
+};
 struct LodFS {
   const DrawData* d;
   const Texture2D* fallback;  // 256x256, full chain, LINEAR_MIPMAP_LINEAR
@@ -605,7 +627,11 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
     DrawStats s;
     switch (view) {
       case View::basecolor:
-        s = draw(call, fb, BaseVS{&d}, BaseColorFS{&d});
+        if (d.prim->colors.empty()) {
+          s = draw(call, fb, BaseUvVS{&d}, BaseColorNoVertexColorFS{&d});
+        } else {
+          s = draw(call, fb, BaseVS{&d}, BaseColorFS{&d});
+        }
         break;
       case View::lod:
         s = draw(call, fb, BaseVS{&d}, LodFS{&d, &m.lodFallback});
