@@ -132,13 +132,15 @@ void trilinearPotRepeatAvx2(const uint32_t* texels, const int32_t offset[2], con
   const __m256i c10 = _mm256_i32gather_epi32(t, _mm256_add_epi32(r0, x1), 4);
   const __m256i c01 = _mm256_i32gather_epi32(t, _mm256_add_epi32(r1, x0), 4);
   const __m256i c11 = _mm256_i32gather_epi32(t, _mm256_add_epi32(r1, x1), 4);
-  const __m256i low = _mm256_set1_epi32(0xff);
   const __m128 wd = _mm_set1_ps(delta), wh = _mm_set1_ps(1.0f - delta), div = _mm_set1_ps(255.0f);
   for (int ch = 0; ch < 4; ++ch) {
-    const __m128i s = _mm_cvtsi32_si128(8 * ch);
-    auto code = [&](__m256i v) {
-      return _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srl_epi32(v, s), low));
-    };
+    // One byte shuffle moves byte `ch` of every texel into its lane's low byte and zeroes the
+    // rest (index bytes with the top bit set give 0): the channel's code as an int32.
+    const char z = char(0x80), c = char(ch);
+    const __m256i pick = _mm256_setr_epi8(c, z, z, z, char(4 + ch), z, z, z, char(8 + ch), z, z, z,
+                                          char(12 + ch), z, z, z, c, z, z, z, char(4 + ch), z, z, z,
+                                          char(8 + ch), z, z, z, char(12 + ch), z, z, z);
+    auto code = [&](__m256i v) { return _mm256_cvtepi32_ps(_mm256_shuffle_epi8(v, pick)); };
     const __m256 top = _mm256_add_ps(_mm256_mul_ps(w00, code(c00)), _mm256_mul_ps(w10, code(c10)));
     const __m256 bot = _mm256_add_ps(_mm256_mul_ps(w01, code(c01)), _mm256_mul_ps(w11, code(c11)));
     const __m256 r = _mm256_add_ps(top, bot);
