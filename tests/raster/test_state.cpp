@@ -215,3 +215,38 @@ TEST(Targets, AbsurdSizesAreRefusedClearly) {
     EXPECT_NE(std::string(e.what()).find("100000x100000"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+struct ThrowingFS {
+  template <class T>
+  void operator()(const ColorVaryings<T>& in, Fragment<T>& frag) const {
+    if (frag.gl_PrimitiveID == 1) throw std::runtime_error("functor failed");
+    frag.color = in.color;
+  }
+};
+}  // namespace
+
+TEST(FragmentStage, AnExceptionFromAFunctorLeavesTheNextDrawIntact) {
+  // The exception reaches the caller, and the per-thread buffers of hidden-surface removal are
+  // left clean: a following draw renders exactly what it renders on its own.
+  setThreadCount(1);
+  std::vector<TestVertex> v = {{{-1, -1, 0.5f, 1}, {1, 0, 0, 1}}, {{3, -1, 0.5f, 1}, {1, 0, 0, 1}},
+                               {{-1, 3, 0.5f, 1}, {1, 0, 0, 1}}, {{-1, -1, 0.4f, 1}, {0, 1, 0, 1}},
+                               {{1, -1, 0.4f, 1}, {0, 1, 0, 1}}, {{-1, 1, 0.4f, 1}, {0, 1, 0, 1}}};
+  PipelineState st;
+  st.depth = {true, true, CompareOp::less};
+  ColorTarget a(64, 64, Format::rgba8Unorm), b(64, 64, Format::rgba8Unorm);
+  DepthTarget da(64, 64), db(64, 64);
+  EXPECT_THROW(drawList(v, st, Framebuffer{&a, &da}, ThrowingFS{}), std::runtime_error);
+  std::vector<TestVertex> one(v.begin(), v.begin() + 3);
+  a.clear(glm::vec4(0.0f));
+  da.clear(1.0f);
+  drawList(one, st, Framebuffer{&a, &da});
+  setThreadCount(2);
+  b.clear(glm::vec4(0.0f));
+  db.clear(1.0f);
+  drawList(one, st, Framebuffer{&b, &db});
+  EXPECT_TRUE(std::equal(a.data(), a.data() + a.sizeBytes(), b.data()));
+  EXPECT_EQ(a.read8(10, 10).x, 255);
+  setThreadCount(0);
+}

@@ -161,39 +161,65 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
       const TriangleSetup* t;
       const float* varyings;
     };
+    // The winner buffer is all ~0u between tiles: each tile resets what it wrote, so a tile with
+    // a few small triangles neither clears nor scans the whole 64x64 buffer.
     thread_local std::vector<uint32_t> winner;
     thread_local std::vector<Owner> owners;
-    winner.assign(size_t(kTileSize) * kTileSize, ~0u);
+    if (winner.size() != size_t(kTileSize) * kTileSize)
+      winner.assign(size_t(kTileSize) * kTileSize, ~0u);
     owners.clear();
-    forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t k) {
-      owners.push_back({&t, vary + t.varyings});
-      rasterizeTriangle<T>(t, area, rowsOf,
-                           [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
-                             shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy, stats);
-                           });
-    });
-    if (!plan.target.color) return;  // depth only: nothing to shade
-    // Pass 2: every quad of the tile, once per triangle that owns some of its pixels, on exactly
-    // those lanes. Each pixel is written once, so the order of these calls cannot matter.
-    const int32_t qx0 = area.x0 & ~1, qy0 = area.y0 & ~1;
-    for (int32_t qy = qy0; qy <= area.y1; qy += 2) {
-      const QuadRows rows = rowsOf(qy);
-      const uint32_t* w0 = winner.data() + size_t(qy - oy) * kTileSize;
-      const uint32_t* w1 = w0 + kTileSize;
-      for (int32_t qx = qx0; qx <= area.x1; qx += 2) {
-        const size_t x = size_t(qx - ox);
-        uint32_t id[4] = {w0[x], w0[x + 1], w1[x], w1[x + 1]};
-        unsigned left = (id[0] != ~0u ? 1u : 0u) | (id[1] != ~0u ? 2u : 0u) |
-                        (id[2] != ~0u ? 4u : 0u) | (id[3] != ~0u ? 8u : 0u);
-        while (left) {
-          const uint32_t k = id[__builtin_ctz(left)];
-          unsigned own = 0;
-          for (int i = 0; i < 4; ++i) own |= (id[i] == k ? 1u : 0u) << i;
-          left &= ~own;
-          shader.shade(*owners[k].t, owners[k].varyings, qx, qy, own, rows, stats, true);
+    PixelRect used;  // union of the triangles' bounding boxes within the tile
+    used.x0 = area.x1 + 1, used.y0 = area.y1 + 1, used.x1 = area.x0 - 1, used.y1 = area.y0 - 1;
+    // Clears what this tile wrote (the union of its triangles' boxes, widened to whole quads).
+    auto reset = [&] {
+      if (used.empty()) return;
+      const int32_t x0 = used.x0 & ~1, x1 = used.x1 | 1;
+      for (int32_t y = used.y0 & ~1; y <= (used.y1 | 1); ++y) {
+        uint32_t* row = winner.data() + size_t(y - oy) * kTileSize;
+        std::fill(row + (x0 - ox), row + (x1 - ox) + 1, ~0u);
+      }
+    };
+    try {
+      forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t k) {
+        owners.push_back({&t, vary + t.varyings});
+        used.x0 = std::min(used.x0, std::max(t.bbox.x0, area.x0));
+        used.y0 = std::min(used.y0, std::max(t.bbox.y0, area.y0));
+        used.x1 = std::max(used.x1, std::min(t.bbox.x1, area.x1));
+        used.y1 = std::max(used.y1, std::min(t.bbox.y1, area.y1));
+        rasterizeTriangle<T>(t, area, rowsOf,
+                             [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
+                               shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy,
+                                              stats);
+                             });
+      });
+      if (!used.empty() && plan.target.color) {
+        // Pass 2: every quad of the region, once per triangle that owns some of its pixels, on
+        // exactly those lanes. Each pixel is written once, so the order of these calls cannot
+        // matter. (Depth-only draws are done after pass 1.)
+        for (int32_t qy = used.y0 & ~1; qy <= used.y1; qy += 2) {
+          const QuadRows rows = rowsOf(qy);
+          const uint32_t* w0 = winner.data() + size_t(qy - oy) * kTileSize;
+          const uint32_t* w1 = w0 + kTileSize;
+          for (int32_t qx = used.x0 & ~1; qx <= used.x1; qx += 2) {
+            const size_t x = size_t(qx - ox);
+            uint32_t id[4] = {w0[x], w0[x + 1], w1[x], w1[x + 1]};
+            unsigned left = (id[0] != ~0u ? 1u : 0u) | (id[1] != ~0u ? 2u : 0u) |
+                            (id[2] != ~0u ? 4u : 0u) | (id[3] != ~0u ? 8u : 0u);
+            while (left) {
+              const uint32_t k = id[__builtin_ctz(left)];
+              unsigned own = 0;
+              for (int i = 0; i < 4; ++i) own |= (id[i] == k ? 1u : 0u) << i;
+              left &= ~own;
+              shader.shade(*owners[k].t, owners[k].varyings, qx, qy, own, rows, stats, true);
+            }
+          }
         }
       }
+    } catch (...) {
+      reset();  // keep the buffer all ~0u for the next tile, even when a functor throws
+      throw;
     }
+    reset();
   });
   DrawStats total;
   for (const DrawStats& s : tileStats) total += s;  // tile order: deterministic
