@@ -27,6 +27,7 @@
 
 #include "tessera/raster/target.h"
 #include "tessera/raster/threading.h"
+#include "tessera/scenes/environment.h"
 #include "tessera/scenes/render.h"
 #include "tessera/scenes/scene.h"
 #include "tessera/shading/color.h"
@@ -68,7 +69,9 @@ options:
   --technique NAME      shading when no view is given (default lit)
   --param key=value     technique parameter, repeatable (lit: light=x,y,z ambient=a)
   --exposure EV         exposure for PNG output of float images (default 0)
-  --env PATH            environment map (not supported yet)
+  --env PATH            environment map for the lit technique: background and light. A lat-long
+                        image (2:1, HDR/EXR/LDR), a vertical strip (1:6), a horizontal cross
+                        (4:3), or six faces px,nx,py,ny,pz,nz (+X,-X,+Y,-Y,+Z,-Z) comma-separated
   --threads N           worker threads (default: all cores)
   --repeat N            time N frames after one warm-up; prints one JSON line on stdout
   --scalar              use the scalar reference lanes instead of SIMD (same bytes)
@@ -214,6 +217,11 @@ void applyOption(Options& o, const std::vector<std::string>& args, size_t& i) {
     o.scalar = true;
   } else if (a == "--env") {
     o.env = value();
+    try {
+      scene::splitEnvironmentArgument(o.env);
+    } catch (const scene::SettingsError& e) {
+      throw UsageError(e.what());
+    }
   } else if (a == "-h" || a == "--help") {
     o.help = true;
   } else if (!a.empty() && a[0] == '-') {
@@ -269,7 +277,27 @@ void applySceneFile(Options& o, const std::string& path) {
                k == "exposure" || k == "fov" || k == "near" || k == "far" || k == "camera") {
       args = {"--" + k, text()};
     } else if (k == "env") {
-      args = {"--env", (dir / text()).string()};
+      // One file or six (a comma-separated string or an array), each relative to the scene file.
+      std::vector<std::string> names;
+      if (it->is_array()) {
+        for (const auto& n : *it) {
+          if (!n.is_string()) fail("must be a file name or an array of six file names");
+          names.push_back(n.get<std::string>());
+        }
+      } else {
+        if (!it->is_string()) fail("must be a file name or an array of six file names");
+        try {
+          names = scene::splitEnvironmentArgument(it->get<std::string>());
+        } catch (const scene::SettingsError& e) {
+          fail(e.what());
+        }
+      }
+      std::string v;
+      for (const std::string& n : names) {
+        if (!v.empty()) v += ',';
+        v += n.empty() ? n : (dir / n).string();
+      }
+      args = {"--env", v};
     } else if (k == "look-at") {
       if (!it->is_array()) fail("must be an array of 9 numbers");
       std::string v;
@@ -330,10 +358,6 @@ Options parseRender(const std::vector<std::string>& args) {
     o = cli;
     o.scene = cli.input;
   }
-  if (!o.env.empty())
-    throw UsageError("--env " + o.env +
-                     ": environment maps are not supported yet (they arrive with the image-based "
-                     "lighting techniques)");
   if (o.settings.camera.zNear && o.settings.camera.zFar &&
       !(*o.settings.camera.zNear < *o.settings.camera.zFar))
     throw UsageError("--near must be less than --far");
@@ -450,7 +474,12 @@ void run(const Options& o) {
   if (!o.quiet)
     for (const std::string& w : sc.warnings)
       std::fprintf(stderr, "tessera: warning: %s\n", w.c_str());
-  const scene::SceneRenderer renderer(sc, o.settings);
+  scene::RenderSettings settings = o.settings;
+  // The environment lights the lit technique; views do not use it (and it is not loaded).
+  if (!o.env.empty() && settings.view == scene::View::shaded)
+    settings.environment =
+        std::make_shared<const scene::Environment>(scene::loadEnvironment(o.env, settings.linear));
+  const scene::SceneRenderer renderer(sc, settings);
   ColorTarget color(o.settings.width, o.settings.height, renderer.targetFormat());
   DepthTarget depth(o.settings.width, o.settings.height);
 
@@ -550,21 +579,30 @@ int runDefaults(const std::vector<std::string>& args, const char* argv0) {
   std::printf("rendering %zu default scenes from %s into %s\n", files.size(), dir.string().c_str(),
               fs::absolute(outDir).string().c_str());
   std::fflush(stdout);
-  const auto total0 = std::chrono::steady_clock::now();
+  // Each image's name: the scene file's "output", else its stem.
+  std::vector<std::string> names;
+  size_t width = 0;
   for (const fs::path& f : files) {
     std::ifstream in(f);
     const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
     std::string name = f.stem().string() + ".png";
     if (j.is_object() && j.contains("output") && j["output"].is_string())
       name = fs::path(j["output"].get<std::string>()).filename().string();
+    names.push_back(name);
+    width = std::max(width, (fs::path(outDir) / name).string().size());
+  }
+  const auto total0 = std::chrono::steady_clock::now();
+  for (size_t k = 0; k < files.size(); ++k) {
+    const fs::path& f = files[k];
+    const std::string& name = names[k];
     std::vector<std::string> a = {f.string(), "-o", (fs::path(outDir) / name).string(), "--quiet"};
     a.insert(a.end(), passOn.begin(), passOn.end());
     const auto t0 = std::chrono::steady_clock::now();
     run(parseRender(a));
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("  %-40s %8.0f ms  (%s)\n", (fs::path(outDir) / name).string().c_str(), ms,
-                f.filename().string().c_str());
+    std::printf("  %-*s %8.0f ms  (%s)\n", int(width), (fs::path(outDir) / name).string().c_str(),
+                ms, f.filename().string().c_str());
     std::fflush(stdout);
   }
   const double all =

@@ -1,5 +1,7 @@
 #include "tessera/shading/texture.h"
 
+#include "texel_storage.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -72,50 +74,11 @@ void Texture2D::layoutLevels(int32_t width, int32_t height, bool mipmaps) {
 
 Texture2D Texture2D::fromPixels(int32_t width, int32_t height, int channels, int componentBytes,
                                 const void* data, bool srgb, bool mipmaps, MipFilter mipFilter) {
-  if (channels < 1 || channels > 4)
-    throw std::invalid_argument("texture: " + std::to_string(channels) + " channels");
-  if (componentBytes != 1 && componentBytes != 2 && componentBytes != 4)
-    throw std::invalid_argument("texture: components of " + std::to_string(componentBytes) +
-                                " bytes");
   Texture2D t;
-  if (componentBytes == 1) {
-    t.format_ = srgb && channels >= 3 ? TexelFormat::rgba8Srgb
-                : channels == 1       ? TexelFormat::r8
-                : channels == 2       ? TexelFormat::rg8
-                                      : TexelFormat::rgba8;
-  } else if (componentBytes == 2) {
-    t.format_ = channels == 1 ? TexelFormat::r16 : TexelFormat::rgba16;
-  } else {
-    t.format_ = channels == 1 ? TexelFormat::r32f : TexelFormat::rgba32f;
-  }
+  t.format_ = detail::texelFormatFor("texture", channels, componentBytes, srgb);
   t.layoutLevels(width, height, mipmaps);
-  const size_t n = size_t(width) * size_t(height);
-  if (componentBytes == 1) {
-    const uint8_t* p = static_cast<const uint8_t*>(data);
-    for (size_t i = 0; i < n; ++i, p += channels) {
-      // Vulkan's component substitution: missing G, B are 0 and a missing A is 1.
-      uint8_t r = p[0], g = channels >= 2 ? p[1] : 0, b = channels >= 3 ? p[2] : 0;
-      uint8_t a = channels == 4 ? p[3] : 255;
-      t.bytes_[i] = uint32_t(r) | uint32_t(g) << 8 | uint32_t(b) << 16 | uint32_t(a) << 24;
-    }
-  } else {
-    for (size_t i = 0; i < n; ++i) {
-      float c[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-      for (int ch = 0; ch < channels; ++ch) {
-        if (componentBytes == 2) {
-          uint16_t v;
-          std::memcpy(
-              &v, static_cast<const uint8_t*>(data) + (i * size_t(channels) + size_t(ch)) * 2, 2);
-          c[ch] = float(v) / 65535.0f;
-        } else {
-          std::memcpy(&c[ch],
-                      static_cast<const uint8_t*>(data) + (i * size_t(channels) + size_t(ch)) * 4,
-                      4);
-        }
-      }
-      t.floats_[i] = glm::vec4(c[0], c[1], c[2], c[3]);
-    }
-  }
+  detail::convertPixels(data, size_t(width) * size_t(height), channels, componentBytes,
+                        t.bytes_.data(), t.floats_.data());
   if (mipmaps) t.generateMipmaps(mipFilter);
   return t;
 }

@@ -1,6 +1,8 @@
 // 3D textures: storage, mip chain and the per-lane lookup kernel (see texture3d.h).
 #include "tessera/shading/texture3d.h"
 
+#include "texel_storage.h"
+
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
@@ -60,47 +62,11 @@ void Texture3D::store(size_t index, const glm::vec4& c) {
 
 Texture3D Texture3D::fromPixels(int32_t width, int32_t height, int32_t depth, int channels,
                                 int componentBytes, const void* data, bool srgb, bool mipmaps) {
-  if (channels < 1 || channels > 4)
-    throw std::invalid_argument("3D texture: " + std::to_string(channels) + " channels");
-  if (componentBytes != 1 && componentBytes != 2 && componentBytes != 4)
-    throw std::invalid_argument("3D texture: components of " + std::to_string(componentBytes) +
-                                " bytes");
   Texture3D t;
-  if (componentBytes == 1) {
-    t.format_ = srgb && channels >= 3 ? TexelFormat::rgba8Srgb
-                : channels == 1       ? TexelFormat::r8
-                : channels == 2       ? TexelFormat::rg8
-                                      : TexelFormat::rgba8;
-  } else if (componentBytes == 2) {
-    t.format_ = channels == 1 ? TexelFormat::r16 : TexelFormat::rgba16;
-  } else {
-    t.format_ = channels == 1 ? TexelFormat::r32f : TexelFormat::rgba32f;
-  }
+  t.format_ = detail::texelFormatFor("3D texture", channels, componentBytes, srgb);
   t.layout(width, height, depth, mipmaps);
-  const size_t n = size_t(width) * size_t(height) * size_t(depth);
-  const uint8_t* bytes = static_cast<const uint8_t*>(data);
-  for (size_t i = 0; i < n; ++i) {
-    if (componentBytes == 1) {
-      // Vulkan's component substitution: missing G, B are 0 and a missing A is 1.
-      const uint8_t* p = bytes + i * size_t(channels);
-      uint8_t r = p[0], g = channels >= 2 ? p[1] : 0, b = channels >= 3 ? p[2] : 0;
-      uint8_t a = channels == 4 ? p[3] : 255;
-      t.bytes_[i] = uint32_t(r) | uint32_t(g) << 8 | uint32_t(b) << 16 | uint32_t(a) << 24;
-    } else {
-      float c[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-      for (int ch = 0; ch < channels; ++ch) {
-        const uint8_t* p = bytes + (i * size_t(channels) + size_t(ch)) * size_t(componentBytes);
-        if (componentBytes == 2) {
-          uint16_t v;
-          std::memcpy(&v, p, 2);
-          c[ch] = float(v) / 65535.0f;
-        } else {
-          std::memcpy(&c[ch], p, 4);
-        }
-      }
-      t.floats_[i] = glm::vec4(c[0], c[1], c[2], c[3]);
-    }
-  }
+  detail::convertPixels(data, size_t(width) * size_t(height) * size_t(depth), channels,
+                        componentBytes, t.bytes_.data(), t.floats_.data());
   if (mipmaps) t.generateMipmaps();
   return t;
 }

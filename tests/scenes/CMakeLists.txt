@@ -23,3 +23,9 @@ tessera_test(test_cli test_cli.cpp)
 target_link_libraries(test_cli PRIVATE tessera_scenes nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE TESSERA_CLI="$<TARGET_FILE:tessera_cli>")
 add_dependencies(test_cli tessera_cli)
+
+# Environment maps: the lat-long mapping, conversion, strip/cross/faces detection and files, the
+# irradiance cube, and the lit technique's background and image-based light against analytic
+# directions.
+tessera_test(test_environment test_environment.cpp)
+target_link_libraries(test_environment PRIVATE tessera_render)

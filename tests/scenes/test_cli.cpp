@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "tessera/raster/target.h"
 #include "tessera/scenes/image_io.h"
 
 using json = nlohmann::json;
@@ -23,6 +25,8 @@ namespace {
 
 const std::string kModels = std::string(TESSERA_SOURCE_DIR) + "/scenes/assets/models";
 const std::string kBox = kModels + "/BoxTextured/BoxTextured.gltf";
+const std::string kVenice = std::string(TESSERA_SOURCE_DIR) +
+                            "/scenes/assets/envmaps/venice_sunset_1k/venice_sunset_1k.hdr";
 
 struct TempDir {
   fs::path path;
@@ -144,7 +148,12 @@ TEST(cli, BadArgumentsExit2WithAMessageAndNoFile) {
       {{"render", kBox, "-o", out, "--technique", "raytrace"}, "raytrace"},
       {{"render", kBox, "-o", out, "--param", "roughness=1"}, "roughness"},
       {{"render", kBox, "-o", out, "--camera", "3"}, "--camera 3"},  // BoxTextured has none
-      {{"render", kBox, "-o", out, "--env", "sky.hdr"}, "not supported yet"},
+      // --env: a malformed argument (not one name or six), and parameters that do not apply.
+      {{"render", kBox, "-o", out, "--env", "a.hdr,b.hdr,c.hdr,d.hdr,e.hdr"}, "got 5 names"},
+      {{"render", kBox, "-o", out, "--env", "px,nx,,ny,pz,nz"}, "is empty"},
+      {{"render", kBox, "-o", out, "--env", ""}, "--env"},
+      {{"render", kBox, "-o", out, "--env", kVenice, "--param", "ambient=0.2"},
+       "not used with an environment"},
   };
   std::vector<std::vector<std::string>> all;
   for (const Case& c : cases) all.push_back(c.args);
@@ -356,4 +365,95 @@ TEST(cli, DefaultsWritesOneImagePerSceneFile) {
     sceneFiles += e.path().extension() == ".json";
   EXPECT_EQ(all.files().size(), sceneFiles) << r.out;
   EXPECT_CONTAINS(r.out, all.path.string());
+}
+
+namespace {
+
+/// Writes a w x h RGBA8 PNG of one colour.
+void writeFlatPng(const std::string& path, int w, int h, glm::u8vec4 c) {
+  tessera::ColorTarget img(w, h, tessera::Format::rgba8Unorm);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) std::memcpy(img.row(y) + size_t(x) * 4, &c, 4);
+  tessera::writeImage(img, path);
+}
+
+}  // namespace
+
+TEST(cli, EnvironmentFilesThatCannotBeUsedExit1NamingTheFile) {
+  TempDir dir;
+  const std::string out = dir / "out.png";
+  writeFlatPng(dir / "square.png", 30, 30, {10, 20, 30, 255});
+  std::string faces;
+  for (int f = 0; f < 6; ++f) {
+    std::string leaf = "f";  // built piecewise: GCC 12 misreports "f" + string (-Wrestrict)
+    leaf += std::to_string(f);
+    leaf += ".png";
+    const std::string name = dir / leaf;
+    if (f != 4) writeFlatPng(name, 8, 8, {255, 255, 255, 255});  // f4.png is missing
+    if (f) faces += ',';
+    faces += name;
+  }
+  const std::string badScene =
+      dir.write("bad.json", json{{"gltf", kBox}, {"env", "a.hdr,b.hdr,c.hdr"}}.dump());
+  struct Case {
+    std::vector<std::string> args;
+    std::string file, message;
+  } cases[] = {
+      {{"render", kBox, "-o", out, "--env", dir / "missing.hdr"}, dir / "missing.hdr", "cannot"},
+      {{"render", kBox, "-o", out, "--env", dir / "square.png"}, dir / "square.png", "neither"},
+      {{"render", kBox, "-o", out, "--env", faces}, dir / "f4.png", "cannot"},
+      {{"render", badScene, "-o", out}, badScene, "\"env\""},
+  };
+  std::vector<std::vector<std::string>> all;
+  for (const Case& c : cases) all.push_back(c.args);
+  const std::vector<Result> results = runAll(all);
+  for (size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(results[i].status, 1) << cases[i].file << ": " << results[i].err;
+    EXPECT_CONTAINS(results[i].err, cases[i].file);
+    EXPECT_CONTAINS(results[i].err, cases[i].message);
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(cli, EnvironmentIsTheBackgroundAndSceneFilesNameItRelatively) {
+  // Six faces of one colour (code 200, 100, 50): the background shows it (sRGB-decoded, then
+  // encoded again for the PNG), in a scene file naming the faces relative to itself both as a
+  // comma-separated string and as an array; and the shipped HDR through --env.
+  TempDir dir;
+  fs::create_directory(dir.path / "sky");
+  std::vector<std::string> names;
+  for (const char* n : {"px", "nx", "py", "ny", "pz", "nz"}) {
+    writeFlatPng(dir / ("sky/" + std::string(n) + ".png"), 8, 8, {200, 100, 50, 255});
+    names.push_back(std::string("sky/") + n + ".png");
+  }
+  std::string joined;
+  for (const std::string& n : names) {
+    if (!joined.empty()) joined += ',';
+    joined += n;
+  }
+  const std::string a =
+      dir.write("a.json", json{{"gltf", kBox}, {"size", "40x30"}, {"env", joined}}.dump());
+  const std::string b =
+      dir.write("b.json", json{{"gltf", kBox}, {"size", "40x30"}, {"env", names}}.dump());
+  const std::vector<Result> results = runAll(
+      {{"render", a, "-o", dir / "a.png", "--quiet"},
+       {"render", b, "-o", dir / "b.png", "--quiet"},
+       {"render", kBox, "--size", "48x32", "--env", kVenice, "-o", dir / "c.exr", "--quiet"}});
+  for (const Result& r : results) EXPECT_EQ(r.status, 0) << r.err;
+  for (const char* name : {"a.png", "b.png"}) {
+    const tessera::scene::Image im = readImage(dir / name);
+    ASSERT_EQ(im.width, 40) << name;
+    ASSERT_EQ(im.type, tessera::scene::Image::Type::u8);
+    const uint8_t* corner = im.data.data();  // pixel (0, 0): background
+    EXPECT_EQ(int(corner[0]), 200) << name;
+    EXPECT_EQ(int(corner[1]), 100) << name;
+    EXPECT_EQ(int(corner[2]), 50) << name;
+  }
+  // The HDR environment's sky above the box: bright blue-ish, linear floats (EXR).
+  const tessera::scene::Image hdr = readImage(dir / "c.exr");
+  ASSERT_EQ(hdr.type, tessera::scene::Image::Type::f32);
+  float top[4];
+  std::memcpy(top, hdr.data.data() + size_t(24) * size_t(hdr.channels) * 4, sizeof top);
+  EXPECT_GT(top[2], 0.2f) << "blue of the sky at the top centre";
+  EXPECT_GT(top[2], top[0]) << "the sky is blue";
 }

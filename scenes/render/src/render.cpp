@@ -6,9 +6,11 @@
 #include <map>
 #include <stdexcept>
 
+#include "tessera/scenes/environment.h"
 #include "tessera/scenes/tangents.h"
 #include "tessera/shading/exactmath.h"
 #include "tessera/shading/glsl.h"
+#include "tessera/shading/texture_cube.h"
 
 namespace tessera::scene {
 
@@ -163,9 +165,13 @@ struct Binding {
 struct DrawData {
   const Primitive* prim = nullptr;  // the file's, or one with computed normals / tangents
   glm::mat4 mvp{1.0f};
+  glm::mat4 world{1.0f};         // object to world space (positions)
   glm::mat3 model{1.0f};         // moves directions on the surface (tangents)
   glm::mat3 normalMatrix{1.0f};  // inverse transpose of `model`: moves normals
   Binding base, normal, emissive;
+  Binding metalRough, occlusion;       // only with an environment
+  bool occlusionInMetalRough = false;  // one lookup serves both (an ORM texture)
+  float metallic = 1.0f, roughness = 1.0f, occlusionStrength = 1.0f;
   glm::vec4 baseFactor{1.0f};
   glm::vec3 emissiveFactor{0.0f};
   float normalScale = 1.0f;
@@ -177,6 +183,17 @@ struct DrawData {
 struct Lighting {
   glm::vec3 toLight{0.0f, 0.0f, 1.0f};
   float ambient = 0.15f;
+};
+
+/// The lit technique's image-based light (with an environment): the cubes, their sampler, and
+/// where the viewer is (the eye for perspective cameras; a constant direction for orthographic).
+struct EnvLighting {
+  const Environment* env = nullptr;
+  CubeSampler sampler;    // trilinear, seamless
+  float maxLevel = 0.0f;  // the radiance cube's last mip level
+  glm::vec3 eye{0.0f};
+  bool orthographic = false;
+  glm::vec3 towardsViewer{0.0f, 0.0f, 1.0f};  // world space, orthographic cameras
 };
 
 inline glm::vec2 uvOf(const Primitive& p, int set, uint32_t i) {
@@ -374,6 +391,37 @@ struct LitVS {
     return out;
   }
 };
+// The parts of the lit shading that do not depend on the light, shared by both variants.
+template <class T, class In>
+glm::vec<4, T> litBaseColor(const DrawData& d, const In& in) {
+  glm::vec<4, T> base = splat<T>(d.baseFactor);
+  if (d.base.texture) base = base * texture(*d.base.texture, d.base.sampler, in.baseUv);
+  return base * in.color;
+}
+/// The shading normal: interpolated, reversed on back faces, then normal-mapped.
+template <class T, class In>
+glm::vec<3, T> litNormal(const DrawData& d, const In& in, bool frontFacing) {
+  using vec3 = glm::vec<3, T>;
+  // Back faces (of double-sided materials) see the reversed normal and tangent frame.
+  const T facing = T(frontFacing ? 1.0f : -1.0f);
+  vec3 n = safeNormalize(in.normal) * facing;
+  if (d.normal.texture) {
+    vec3 m = vec3(texture(*d.normal.texture, d.normal.sampler, in.normalUv)) * T(2.0f) - T(1.0f);
+    m = vec3(m.x * T(d.normalScale), m.y * T(d.normalScale), m.z);
+    vec3 t = safeNormalize(in.tangent) * facing;
+    vec3 b = safeNormalize(in.bitangent) * facing;
+    n = safeNormalize(t * m.x + b * m.y + n * m.z);
+  }
+  return n;
+}
+template <class T, class In>
+glm::vec<3, T> litEmissive(const DrawData& d, const In& in) {
+  glm::vec<3, T> e = splat<T>(d.emissiveFactor);
+  if (d.emissive.texture)
+    e = e * glm::vec<3, T>(texture(*d.emissive.texture, d.emissive.sampler, in.emissiveUv));
+  return e;
+}
+
 template <bool kAlphaMask>
 struct LitFS {
   const DrawData* d;
@@ -383,29 +431,128 @@ struct LitFS {
   void operator()(const LitVaryings<T>& in, Fragment<T>& frag) const {
     using vec3 = glm::vec<3, T>;
     using vec4 = glm::vec<4, T>;
-    vec4 base = splat<T>(d->baseFactor);
-    if (d->base.texture) base = base * texture(*d->base.texture, d->base.sampler, in.baseUv);
-    base = base * in.color;
+    const vec4 base = litBaseColor<T>(*d, in);
     if constexpr (kAlphaMask) frag.discard(base.w < T(d->alphaCutoff));
-
-    // Back faces (of double-sided materials) see the reversed normal and tangent frame.
-    const T facing = T(frag.gl_FrontFacing ? 1.0f : -1.0f);
-    vec3 n = safeNormalize(in.normal) * facing;
-    if (d->normal.texture) {
-      vec3 m =
-          vec3(texture(*d->normal.texture, d->normal.sampler, in.normalUv)) * T(2.0f) - T(1.0f);
-      m = vec3(m.x * T(d->normalScale), m.y * T(d->normalScale), m.z);
-      vec3 t = safeNormalize(in.tangent) * facing;
-      vec3 b = safeNormalize(in.bitangent) * facing;
-      n = safeNormalize(t * m.x + b * m.y + n * m.z);
-    }
+    const vec3 n = litNormal<T>(*d, in, frag.gl_FrontFacing);
     T diffuse = max(dot(n, splat<T>(light.toLight)), T(0.0f));
     vec3 c = vec3(base) * (T(light.ambient) + T(1.0f - light.ambient) * diffuse);
-    vec3 e = splat<T>(d->emissiveFactor);
-    if (d->emissive.texture)
-      e = e * vec3(texture(*d->emissive.texture, d->emissive.sampler, in.emissiveUv));
+    const vec3 e = litEmissive<T>(*d, in);
     const T alpha = d->alphaMode == AlphaMode::blend ? base.w : T(1.0f);
     frag.color = vec4(c + e, alpha);
+  }
+};
+
+// --- The "lit" technique with an environment: image-based light -------------------------------
+//
+// The environment is the only light (docs/scenes.md, "The lit technique"): glTF's metallic-
+// roughness material under it, kept to what a short shader does without pre-filtered maps or a
+// BRDF table:
+//   v         = unit vector towards the viewer,  r = reflect(-v, n)
+//   F0        = mix(0.04, base, metallic)
+//   F         = F0 + (max(1 - roughness, F0) - F0) (1 - n.v)^5     (Schlick, roughness-damped)
+//   diffuse   = (1 - F) (1 - metallic) base x irradiance(n)
+//   specular  = F x textureLod(radiance, r, roughness x (levels - 1))
+//   color     = (diffuse + specular) x occlusion + emissive
+// A white dielectric or a white metal under a constant environment c comes out as exactly c.
+
+template <class T>
+struct LitEnvVaryings {
+  glm::vec<3, T> position, normal, tangent, bitangent;  // world space, interpolated
+  glm::vec<2, T> baseUv, normalUv, emissiveUv, metalRoughUv, occlusionUv;
+  glm::vec<4, T> color;
+};
+struct LitEnvVS {
+  const DrawData* d;
+  LitEnvVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
+    const Primitive& p = *d->prim;
+    LitVaryings<float> lit = LitVS{d}(i, gl_Position);
+    LitEnvVaryings<float> out{};
+    out.position = glm::vec3(d->world * glm::vec4(p.positions[i], 1.0f));
+    out.normal = lit.normal;
+    out.tangent = lit.tangent;
+    out.bitangent = lit.bitangent;
+    out.baseUv = lit.baseUv;
+    out.normalUv = lit.normalUv;
+    out.emissiveUv = lit.emissiveUv;
+    out.metalRoughUv = uvOf(p, d->metalRough, i);
+    out.occlusionUv = uvOf(p, d->occlusion, i);
+    out.color = lit.color;
+    return out;
+  }
+};
+template <bool kAlphaMask>
+struct LitEnvFS {
+  const DrawData* d;
+  const EnvLighting* light;
+  static constexpr bool discards = kAlphaMask;
+  template <class T>
+  void operator()(const LitEnvVaryings<T>& in, Fragment<T>& frag) const {
+    using vec3 = glm::vec<3, T>;
+    using vec4 = glm::vec<4, T>;
+    const Environment& env = *light->env;
+    const vec4 base = litBaseColor<T>(*d, in);
+    if constexpr (kAlphaMask) frag.discard(base.w < T(d->alphaCutoff));
+    const vec3 n = litNormal<T>(*d, in, frag.gl_FrontFacing);
+    const vec3 v = light->orthographic ? splat<T>(light->towardsViewer)
+                                       : safeNormalize(splat<T>(light->eye) - in.position);
+
+    // Material: roughness in G and metallic in B of metallicRoughnessTexture, occlusion in R.
+    T roughness = T(d->roughness), metallic = T(d->metallic), occlusion = T(1.0f);
+    if (d->metalRough.texture) {
+      const vec4 mr = texture(*d->metalRough.texture, d->metalRough.sampler, in.metalRoughUv);
+      roughness = roughness * mr.y;
+      metallic = metallic * mr.z;
+      if (d->occlusionInMetalRough)
+        occlusion = T(1.0f) + T(d->occlusionStrength) * (mr.x - T(1.0f));
+    }
+    if (d->occlusion.texture && !d->occlusionInMetalRough) {
+      const T ao = texture(*d->occlusion.texture, d->occlusion.sampler, in.occlusionUv).x;
+      occlusion = T(1.0f) + T(d->occlusionStrength) * (ao - T(1.0f));
+    }
+    roughness = clamp(roughness, 0.0f, 1.0f);
+    metallic = clamp(metallic, 0.0f, 1.0f);
+
+    const T nv = dot(n, v);
+    const vec3 r = n * (T(2.0f) * nv) - v;  // reflect(-v, n)
+    const T c = T(1.0f) - max(nv, T(0.0f));
+    const T fresnel = c * c * c * c * c;
+    const vec3 f0 = vec3(T(0.04f)) * (T(1.0f) - metallic) + vec3(base) * metallic;
+    const vec3 f = f0 + (max(vec3(T(1.0f) - roughness), f0) - f0) * fresnel;
+    const vec3 irradiance = vec3(textureLod(env.irradiance, light->sampler, n, T(0.0f)));
+    const vec3 radiance =
+        vec3(textureLod(env.radiance, light->sampler, r, roughness * T(light->maxLevel)));
+    const vec3 diffuse = (vec3(T(1.0f)) - f) * (T(1.0f) - metallic) * vec3(base) * irradiance;
+    const vec3 color = (diffuse + f * radiance) * occlusion + litEmissive<T>(*d, in);
+    const T alpha = d->alphaMode == AlphaMode::blend ? base.w : T(1.0f);
+    frag.color = vec4(color, alpha);
+  }
+};
+
+// --- The environment as the background ----------------------------------------------------------
+//
+// One triangle covering the screen, at the far plane (clip z = w, window depth 1), drawn after the
+// opaque draws with depth test LESS_OR_EQUAL and no depth writes: it shades exactly the pixels no
+// geometry covers. Its varying is the world-space direction of the view ray through the pixel
+// (linear in screen space for both projections, so interpolating it is exact).
+
+template <class T>
+struct BackgroundVaryings {
+  glm::vec<3, T> dir;
+};
+struct BackgroundVS {
+  const glm::vec3* dirs;  // the three corners' ray directions
+  BackgroundVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
+    static const glm::vec2 corner[3] = {{-1.0f, -1.0f}, {3.0f, -1.0f}, {-1.0f, 3.0f}};
+    gl_Position = glm::vec4(corner[i], 1.0f, 1.0f);
+    return {dirs[i]};
+  }
+};
+struct BackgroundFS {
+  const EnvLighting* light;
+  template <class T>
+  void operator()(const BackgroundVaryings<T>& in, Fragment<T>& frag) const {
+    const glm::vec<4, T> c = texture(light->env->radiance, light->sampler, in.dir);
+    frag.color = glm::vec<4, T>(c.x, c.y, c.z, T(1.0f));
   }
 };
 
@@ -429,11 +576,15 @@ std::vector<float> parseNumbers(const std::string& key, const std::string& value
   return r;
 }
 
-Lighting litParameters(const std::map<std::string, std::string>& params, const glm::mat4& view) {
+Lighting litParameters(const std::map<std::string, std::string>& params, const glm::mat4& view,
+                       bool environment) {
   Lighting l;
   glm::vec3 toLight(-0.4f, 0.6f, 0.7f);  // view space
   for (const auto& [key, value] : params) {
-    if (key == "light") {
+    if (environment && (key == "light" || key == "ambient")) {
+      throw SettingsError("--param " + key +
+                          ": not used with an environment (--env): the environment is the light");
+    } else if (key == "light") {
       const std::vector<float> v = parseNumbers(key, value, 3);
       toLight = glm::vec3(v[0], v[1], v[2]);
       if (toLight == glm::vec3(0.0f))
@@ -452,6 +603,14 @@ Lighting litParameters(const std::map<std::string, std::string>& params, const g
   return l;
 }
 
+/// Whether two texture references make the same lookup (same image, sampler, coordinates).
+bool sameLookup(const TextureRef& a, const TextureRef& b) {
+  return a.image == b.image && a.sampler.magFilter == b.sampler.magFilter &&
+         a.sampler.minFilter == b.sampler.minFilter && a.sampler.wrapS == b.sampler.wrapS &&
+         a.sampler.wrapT == b.sampler.wrapT && textureCoordSet(a) == textureCoordSet(b) &&
+         textureTransformMatrix(a) == textureTransformMatrix(b);
+}
+
 }  // namespace
 
 struct SceneRenderer::Impl {
@@ -459,6 +618,9 @@ struct SceneRenderer::Impl {
   RenderSettings settings;
   ResolvedCamera camera;
   Lighting lighting;
+  EnvLighting envLighting;  // env null: no environment
+  glm::vec3 backgroundDirs[3]{};
+  size_t opaqueDraws = 0;  // draws in `order` before the blended ones (the background goes there)
   std::map<std::pair<int, bool>, Texture2D> textures;
   Texture2D lodFallback;  // the lod view's stand-in: 256x256 with a full chain
   // Primitives with computed attributes, by (mesh, primitive): flat normals, tangents.
@@ -518,7 +680,7 @@ struct SceneRenderer::Impl {
 };
 
 SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
-    : impl_(new Impl{scene, settings, {}, {}, {}, {}, {}, {}, {}, {}, 0}) {
+    : impl_(new Impl{scene, settings, {}, {}, {}, {}, 0, {}, {}, {}, {}, {}, {}, 0}) {
   Impl& m = *impl_;
   const bool shaded = settings.view == View::shaded;
   if (shaded && settings.technique != "lit") {
@@ -526,8 +688,34 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
   }
   const float aspect = float(settings.width) / float(settings.height);
   m.camera = resolveCamera(scene, settings.camera, aspect, settings.convention);
-  if (shaded) m.lighting = litParameters(settings.params, m.camera.view);
+  const Environment* env = shaded ? settings.environment.get() : nullptr;
+  if (shaded) m.lighting = litParameters(settings.params, m.camera.view, env != nullptr);
   const glm::mat4 viewProj = m.camera.projection * m.camera.view;
+  if (env) {
+    EnvLighting& l = m.envLighting;
+    l.env = env;
+    l.maxLevel = float(env->radiance.levels() - 1);
+    l.eye = m.camera.eye;
+    l.orthographic = m.camera.orthographic;
+    // The view matrix is a rotation and a translation: its transpose takes view directions to
+    // world space. The viewer is towards +Z of view space.
+    const glm::mat3 toWorld = glm::transpose(glm::mat3(m.camera.view));
+    l.towardsViewer = glm::normalize(toWorld * glm::vec3(0.0f, 0.0f, 1.0f));
+    // The background's ray directions at the corners of its triangle (NDC (-1,-1), (3,-1),
+    // (-1,3)): the point on the near plane that unprojects there (perspective: the ray from the
+    // eye through it), or the view direction (orthographic).
+    const glm::mat4 inverseProjection = glm::inverse(m.camera.projection);
+    const float nearZ = settings.convention == Convention::vulkan ? 0.0f : -1.0f;
+    const glm::vec2 corner[3] = {{-1.0f, -1.0f}, {3.0f, -1.0f}, {-1.0f, 3.0f}};
+    for (int i = 0; i < 3; ++i) {
+      glm::vec3 dir(0.0f, 0.0f, -1.0f);
+      if (!m.camera.orthographic) {
+        const glm::vec4 p = inverseProjection * glm::vec4(corner[i], nearZ, 1.0f);
+        dir = glm::vec3(p) / p.w;
+      }
+      m.backgroundDirs[i] = toWorld * dir;
+    }
+  }
   {
     std::vector<uint8_t> grey(256 * 256 * 4, 128);
     m.lodFallback = Texture2D::fromPixels(256, 256, 4, 1, grey.data(), false);
@@ -539,6 +727,7 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
         prim.material >= 0 ? &scene.materials[size_t(prim.material)] : &defaultMaterial;
     DrawData d;
     d.mvp = viewProj * item.world;
+    d.world = item.world;
     d.model = glm::mat3(item.world);
     d.normalMatrix = glm::transpose(glm::inverse(d.model));
     d.baseFactor = mat->baseColorFactor;
@@ -550,6 +739,15 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
       d.normalScale = mat->normalTexture.scale;
       d.emissive = m.binding(mat->emissiveTexture, true);
       d.emissiveFactor = mat->emissiveFactor * mat->emissiveStrength;
+    }
+    if (env) {
+      d.metalRough = m.binding(mat->metallicRoughnessTexture, false);
+      d.occlusion = m.binding(mat->occlusionTexture, false);
+      d.metallic = mat->metallicFactor;
+      d.roughness = mat->roughnessFactor;
+      d.occlusionStrength = mat->occlusionTexture.scale;
+      d.occlusionInMetalRough = d.metalRough.texture && d.occlusion.texture &&
+                                sameLookup(mat->metallicRoughnessTexture, mat->occlusionTexture);
     }
     const bool needNormals = shaded || settings.view == View::normal;
     const int tangentSet = d.normal.texture ? d.normal.set : -1;
@@ -586,6 +784,7 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     for (size_t i = 0; i < m.draws.size(); ++i) {
       const bool blend = shaded && m.draws[i].alphaMode == AlphaMode::blend;
       if (blend == (pass == 1)) m.order.push_back(i);
+      if (pass == 0) m.opaqueDraws = m.order.size();
     }
 }
 
@@ -616,7 +815,20 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
   Framebuffer fb{&color, &depth};
   DrawStats total;
   size_t done = 0;
-  for (size_t i : m.order) {
+  const bool background = m.envLighting.env != nullptr;
+  const size_t steps = m.order.size() + (background ? 1 : 0);
+  auto drawBackground = [&] {
+    DrawCall call;
+    call.state.convention = m.settings.convention;
+    call.state.raster.cullMode = CullMode::none;
+    call.state.depth = {true, false, CompareOp::lessOrEqual};
+    call.vertexCount = 3;
+    total += draw(call, fb, BackgroundVS{m.backgroundDirs}, BackgroundFS{&m.envLighting});
+    if (progress) progress(++done, steps);
+  };
+  for (size_t k = 0; k < m.order.size(); ++k) {
+    if (background && k == m.opaqueDraws) drawBackground();
+    const size_t i = m.order[k];
     const DrawData& d = m.draws[i];
     DrawCall call;
     call.state = m.states[i];
@@ -652,7 +864,13 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
         s = draw(call, fb, PositionVS{&d}, CountFS{});
         break;
       case View::shaded:
-        if (d.alphaMode == AlphaMode::mask) {
+        if (background) {
+          if (d.alphaMode == AlphaMode::mask) {
+            s = draw(call, fb, LitEnvVS{&d}, LitEnvFS<true>{&d, &m.envLighting});
+          } else {
+            s = draw(call, fb, LitEnvVS{&d}, LitEnvFS<false>{&d, &m.envLighting});
+          }
+        } else if (d.alphaMode == AlphaMode::mask) {
           s = draw(call, fb, LitVS{&d}, LitFS<true>{&d, m.lighting});
         } else {
           s = draw(call, fb, LitVS{&d}, LitFS<false>{&d, m.lighting});
@@ -660,8 +878,9 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
         break;
     }
     total += s;
-    if (progress) progress(++done, m.order.size());
+    if (progress) progress(++done, steps);
   }
+  if (background && m.opaqueDraws == m.order.size()) drawBackground();
   return total;
 }
 

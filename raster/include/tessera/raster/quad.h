@@ -123,19 +123,26 @@ class QuadShader {
              int32_t traceY)
       : st_(st), fs_(fs), tv_(tv), trace_(trace), traceX_(traceX), traceY_(traceY) {}
 
+  /// The screen-space barycentrics l1, l2 of the quad's lanes and their window depth, clamped to
+  /// the depth range.
+  T barycentricsAndDepth(const TriangleSetup& t, int32_t qx, int32_t qy, T& l1, T& l2) const {
+    // Lane pixels relative to the triangle's reference pixel (small integers: exact).
+    const T dx = T(float(qx - t.refX)) + T(0.0f, 1.0f, 0.0f, 1.0f);
+    const T dy = T(float(qy - t.refY)) + T(0.0f, 0.0f, 1.0f, 1.0f);
+    l1 = T(t.l1r) + T(t.l1x) * dx + T(t.l1y) * dy;
+    l2 = T(t.l2r) + T(t.l2x) * dx + T(t.l2y) * dy;
+    const T z = T(t.z0) + l1 * T(t.dz1) + l2 * T(t.dz2);
+    return min(max(z, T(st_.minDepth)), T(st_.maxDepth));
+  }
+
   /// Shades the quad with top-left (window) pixel (qx, qy); `mask` = covered lanes. With
   /// `depthResolved` (the second pass of hidden-surface removal) the depth test has already been
   /// done by resolve() and `mask` holds exactly the lanes this triangle wins.
   void shade(const TriangleSetup& t, const float* vary, int32_t qx, int32_t qy, unsigned mask,
              const QuadRows& rows, DrawStats& stats, bool depthResolved = false) {
     const unsigned covered = mask;
-    // Lane pixels relative to the triangle's reference pixel (small integers: exact).
-    const T dx = T(float(qx - t.refX)) + T(0.0f, 1.0f, 0.0f, 1.0f);
-    const T dy = T(float(qy - t.refY)) + T(0.0f, 0.0f, 1.0f, 1.0f);
-    const T l1 = T(t.l1r) + T(t.l1x) * dx + T(t.l1y) * dy;
-    const T l2 = T(t.l2r) + T(t.l2x) * dx + T(t.l2y) * dy;
-    T z = T(t.z0) + l1 * T(t.dz1) + l2 * T(t.dz2);
-    z = min(max(z, T(st_.minDepth)), T(st_.maxDepth));
+    T l1, l2;
+    const T z = barycentricsAndDepth(t, qx, qy, l1, l2);
 
     // All four pixels inside the target: whole-quad vector loads and stores are safe. Otherwise
     // (odd sizes, at the target's right or top edge) lanes are accessed one by one.
@@ -229,12 +236,8 @@ class QuadShader {
   void resolve(const TriangleSetup& t, uint32_t k, int32_t qx, int32_t qy, unsigned mask,
                const QuadRows& rows, uint32_t* winner, int32_t ox, int32_t oy, DrawStats& stats) {
     const unsigned covered = mask;
-    const T dx = T(float(qx - t.refX)) + T(0.0f, 1.0f, 0.0f, 1.0f);
-    const T dy = T(float(qy - t.refY)) + T(0.0f, 0.0f, 1.0f, 1.0f);
-    const T l1 = T(t.l1r) + T(t.l1x) * dx + T(t.l1y) * dy;
-    const T l2 = T(t.l2r) + T(t.l2x) * dx + T(t.l2y) * dy;
-    T z = T(t.z0) + l1 * T(t.dz1) + l2 * T(t.dz2);
-    z = min(max(z, T(st_.minDepth)), T(st_.maxDepth));
+    T l1, l2;
+    const T z = barycentricsAndDepth(t, qx, qy, l1, l2);
     const bool full = rows.bothRows && qx + 1 < tv_.width;
     if (st_.depth.testEnable && tv_.depth) {
       T stored = loadDepth(rows, qx, mask, full);

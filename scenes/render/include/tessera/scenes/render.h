@@ -20,6 +20,13 @@
 //   light=x,y,z   direction towards the light in view space (x right, y up, z towards the viewer);
 //                 default -0.4,0.6,0.7 (from the upper left, in front)
 //   ambient=a     the constant term, 0..1 (default 0.15); the light contributes (1 - a) * N.L
+// With an environment (RenderSettings::environment, the CLI's --env; environment.h) the lit
+// technique is image-based instead: the environment is the background (a full-screen triangle
+// drawn after the opaque draws, where the depth buffer still holds the far plane) and the only
+// light: diffuse = (1 - F) (1 - metallic) base x irradiance(n), specular = F x radiance(r) at mip
+// level roughness x (levels - 1), r the reflected view direction, F Schlick's Fresnel term with
+// F0 = mix(0.04, base, metallic), both times the occlusion texture; `light` and `ambient` do not
+// apply (docs/scenes.md).
 #pragma once
 
 #include <functional>
@@ -39,6 +46,8 @@
 
 namespace tessera::scene {
 
+struct Environment;
+
 enum class View { shaded, uv, normal, depth, primitive, lod, basecolor, overdraw };
 /// "uv", "normal", ...; nullopt for an unknown name.
 std::optional<View> parseView(const std::string& name);
@@ -54,6 +63,9 @@ struct RenderSettings {
   std::string technique = "lit";
   std::map<std::string, std::string> params;
   CameraChoice camera;
+  /// The lit technique's environment (environment.h): background and image-based light. Null:
+  /// the directional light and constant ambient term. Views do not use it.
+  std::shared_ptr<const Environment> environment;
 };
 
 /// The sampler a glTF sampler describes (undefined filters: linear, trilinear).
