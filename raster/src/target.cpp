@@ -131,6 +131,9 @@ void writeImage(const ColorTarget& target, const std::string& path) {
   OIIO::ImageSpec spec(target.width(), target.height(), channels,
                        floatFile && stored == TypeDesc::UINT8 ? TypeDesc::FLOAT : stored);
   spec.attribute("oiio:ColorSpace", target.format() == Format::rgba8Srgb ? "sRGB" : "Linear");
+  // No time stamp: the same image gives the same file (OpenEXR's writer would otherwise record
+  // the current date).
+  spec.attribute("DateTime", "");
   auto fail = [&](const std::string& why) {
     std::error_code ec;
     fs::remove(tmp, ec);
