@@ -231,8 +231,8 @@ TEST(FragmentStage, AnExceptionFromAFunctorLeavesTheNextDrawIntact) {
   // left clean: a following draw renders exactly what it renders on its own.
   setThreadCount(1);
   std::vector<TestVertex> v = {{{-1, -1, 0.5f, 1}, {1, 0, 0, 1}}, {{3, -1, 0.5f, 1}, {1, 0, 0, 1}},
-                               {{-1, 3, 0.5f, 1}, {1, 0, 0, 1}}, {{-1, -1, 0.4f, 1}, {0, 1, 0, 1}},
-                               {{1, -1, 0.4f, 1}, {0, 1, 0, 1}}, {{-1, 1, 0.4f, 1}, {0, 1, 0, 1}}};
+                               {{-1, 3, 0.5f, 1}, {1, 0, 0, 1}},  {{-1, -1, 0.4f, 1}, {0, 1, 0, 1}},
+                               {{1, -1, 0.4f, 1}, {0, 1, 0, 1}},  {{-1, 1, 0.4f, 1}, {0, 1, 0, 1}}};
   PipelineState st;
   st.depth = {true, true, CompareOp::less};
   ColorTarget a(64, 64, Format::rgba8Unorm), b(64, 64, Format::rgba8Unorm);

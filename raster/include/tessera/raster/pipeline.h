@@ -186,11 +186,10 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
         used.y0 = std::min(used.y0, std::max(t.bbox.y0, area.y0));
         used.x1 = std::max(used.x1, std::min(t.bbox.x1, area.x1));
         used.y1 = std::max(used.y1, std::min(t.bbox.y1, area.y1));
-        rasterizeTriangle<T>(t, area, rowsOf,
-                             [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
-                               shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy,
-                                              stats);
-                             });
+        rasterizeTriangle<T>(
+            t, area, rowsOf, [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
+              shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy, stats);
+            });
       });
       if (!used.empty() && plan.target.color) {
         // Pass 2: every quad of the region, once per triangle that owns some of its pixels, on
