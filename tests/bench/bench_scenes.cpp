@@ -1,6 +1,6 @@
 // tessera against Mesa llvmpipe on the same scenes, size and thread count, in one run.
 //
-//   build/tests/bench/bench_scenes [--threads N] [--frames N] [--size WxH] [scene ...]
+//   build/tests/bench/bench_scenes [--threads N] [--frames N] [--size WxH] [--no-cull] [scene ...]
 //
 // Default scenes: ../shared/bench/grid32, grid512 and the DamagedHelmet and FlightHelmet models.
 // Both renderers draw the `basecolor` view with no sRGB (`--linear`): trilinear-textured, depth
@@ -34,6 +34,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   int threads = 2, frames = 10, w = 1920, h = 1080;
+  bool noCull = false;
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
       threads = std::atoi(argv[++i]);
     } else if (a == "--frames" && i + 1 < argc) {
       frames = std::atoi(argv[++i]);
+    } else if (a == "--no-cull") {
+      noCull = true;  // both renderers draw every face (the reference timing's setting)
     } else if (a == "--size" && i + 1 < argc) {
       std::sscanf(argv[++i], "%dx%d", &w, &h);
     } else {
@@ -78,6 +81,7 @@ int main(int argc, char** argv) {
     s.height = h;
     s.view = scene::View::basecolor;
     s.linear = true;
+    if (noCull) s.cull = CullMode::none;
     scene::SceneRenderer r(sc, s);
     ColorTarget color(w, h, r.targetFormat());
     DepthTarget depth(w, h);
