@@ -1,6 +1,6 @@
 // tessera against Mesa llvmpipe on the same scenes, size and thread count, in one run.
 //
-//   build/tests/bench/bench_scenes [--threads N] [--frames N] [--size WxH] [--no-cull] [scene ...]
+//   build/tests/bench/bench_scenes [--threads N] [--frames N] [--size WxH] [--material-cull] [scene ...]
 //
 // Default scenes: ../shared/bench/grid32, grid512 and the DamagedHelmet and FlightHelmet models.
 // Both renderers draw the `basecolor` view with no sRGB (`--linear`): trilinear-textured, depth
@@ -8,11 +8,22 @@
 // memory (tessera: SceneRenderer::render, as `tessera render --repeat`; GL: draws + glFinish,
 // read-back excluded); one untimed warm-up frame each, then the median of N frames. Prints the
 // ratio of medians tessera / llvmpipe, and how many pixels of the two images agree within 2/255.
+// No face culling, as ../shared/bench/README.md times the reference (`--material-cull`: each
+// material's doubleSided decides, as `tessera render` does by default).
+//
+// glibc's heap trimming is switched off for the whole process (mallopt below). llvmpipe frees and
+// reallocates tens of MiB per frame (vertex and bin storage); with the default thresholds glibc hands
+// that memory back to the kernel after every frame and the next frame page-faults it in again. That
+// made grid512 run at ~190 ms on llvmpipe instead of the ~115 ms it takes once glibc has raised its
+// thresholds by itself (which it does after the first large free: a second GL scene in the same
+// process ran fast). Fixed thresholds give llvmpipe its steady state from the first frame; tessera
+// keeps its per-thread scratch memory between frames and is unaffected (measured: within 2%).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <malloc.h>
 #include <string>
 #include <vector>
 
@@ -34,7 +45,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   int threads = 2, frames = 10, w = 1920, h = 1080;
-  bool noCull = false;
+  bool materialCull = false;
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -42,8 +53,8 @@ int main(int argc, char** argv) {
       threads = std::atoi(argv[++i]);
     } else if (a == "--frames" && i + 1 < argc) {
       frames = std::atoi(argv[++i]);
-    } else if (a == "--no-cull") {
-      noCull = true;  // both renderers draw every face (the reference timing's setting)
+    } else if (a == "--material-cull") {
+      materialCull = true;
     } else if (a == "--size" && i + 1 < argc) {
       std::sscanf(argv[++i], "%dx%d", &w, &h);
     } else {
@@ -61,6 +72,8 @@ int main(int argc, char** argv) {
       return 0;
     }
   }
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // see the top of this file
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   // llvmpipe reads its thread count when the display is created.
   setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
   std::string why;
@@ -81,7 +94,7 @@ int main(int argc, char** argv) {
     s.height = h;
     s.view = scene::View::basecolor;
     s.linear = true;
-    if (noCull) s.cull = CullMode::none;
+    if (!materialCull) s.cull = CullMode::none;
     scene::SceneRenderer r(sc, s);
     ColorTarget color(w, h, r.targetFormat());
     DepthTarget depth(w, h);
