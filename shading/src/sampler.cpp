@@ -219,6 +219,37 @@ glm::vec<4, simd::qfloat> sample2D(const Texture2D& tex, const Sampler& s, simd:
   return {r.x / div, r.y / div, r.z / div, r.w / div};
 }
 
+glm::vec<4, simd::qfloat> sample2DHinted(const Texture2D& tex, const Sampler& s, simd::qfloat u,
+                                         simd::qfloat v, simd::qfloat lambda, glm::ivec2 offset,
+                                         int levelHint) {
+  // The trilinear kernel starts on the levels the hint names while lambda (a chain of a square
+  // root and a log2) is still being computed: the kernel reads lambda only for its last blend, and
+  // the check below comes after the call, where the branch predictor lets the CPU run ahead. The
+  // result is kept only when it is exactly the computation sample2D would do (levels floor(d) and
+  // floor(d) + 1 mixed by d - floor(d), as chooseLevels picks them); otherwise sample2D runs.
+  const int q = tex.levels() - 1;
+  if (q >= 1 && s.mipmapMode == MipmapMode::linear && s.minFilter == Filter::linear &&
+      s.magFilter == Filter::linear && isByteFormat(tex.format()) && !tex.srgb() &&
+      tex.isPowerOfTwo() && s.addressModeU == AddressMode::repeat &&
+      s.addressModeV == AddressMode::repeat && gAvx2.load(std::memory_order_relaxed)) {
+    const int fl = levelHint < 0 ? 0 : (levelHint > q - 1 ? q - 1 : levelHint);
+    const float l0 = lambda[0];
+    const float d = linearMipCoordinate(q, s, l0);
+    const MipLevel& h = tex.level(fl);
+    const MipLevel& l = tex.level(fl + 1);
+    const int32_t levelOffset[2] = {int32_t(h.offset), int32_t(l.offset)};
+    const int32_t width[2] = {h.width, l.width}, height[2] = {h.height, l.height};
+    const int shift[2] = {__builtin_ctz(uint32_t(h.width)), __builtin_ctz(uint32_t(l.width))};
+    __m128 o[4];
+    trilinearPotRepeatAvx2(tex.bytes(), levelOffset, width, height, shift, u.v, v.v,
+                           d - float(fl), offset.x, offset.y,
+                           precisionBits(s.subTexelPrecisionBits), o);
+    if (float(fl) <= d && d < float(fl + 1) && all(lambda == simd::qfloat(l0))) [[likely]]
+      return {simd::qfloat(o[0]), simd::qfloat(o[1]), simd::qfloat(o[2]), simd::qfloat(o[3])};
+  }
+  return sample2D(tex, s, u, v, lambda, offset);
+}
+
 // --- textureGather
 // --------------------------------------------------------------------------------
 

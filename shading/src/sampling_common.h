@@ -104,6 +104,25 @@ struct LevelChoice {
   float delta;  // weight of `lo`
 };
 
+/// mipmapPrecisionBits: d snapped to a multiple of 2^-bits (still in [0, q]), so delta is one.
+/// snapToBits with truncation for floor (exact: d * 2^bits + 0.5 is positive and below 2^31),
+/// which keeps this free of a libm call.
+inline float snapMipCoordinate(const Sampler& s, float d) {
+  if (const int bits = precisionBits(s.mipmapPrecisionBits); bits != 0) [[unlikely]] {
+    const float scale = float(1 << bits);
+    d = float(int32_t(d * scale + 0.5f)) * (1.0f / scale);
+  }
+  return d;
+}
+
+/// linear mipmapping's d for lambda: clamp(lambda, 0, q) (NaN -> 0), snapped. chooseLevels reads
+/// levels floor(d) and floor(d) + 1 (at most q) and mixes them by d - floor(d).
+inline float linearMipCoordinate(int q, const Sampler& s, float lambda) {
+  float d = lambda > 0.0f ? lambda : 0.0f;  // NaN -> 0
+  d = d < float(q) ? d : float(q);
+  return snapMipCoordinate(s, d);
+}
+
 inline LevelChoice chooseLevels(int levels, const Sampler& s, float lambda) {
   LevelChoice c;
   c.filter = lambda <= 0.0f ? s.magFilter : s.minFilter;
@@ -118,13 +137,7 @@ inline LevelChoice chooseLevels(int levels, const Sampler& s, float lambda) {
     const int fl = int(d);  // d is in [0, q]: truncation is floor
     c.hi = c.lo = (d - float(fl) > 0.5f) ? fl + 1 : fl;
   } else {
-    // mipmapPrecisionBits: d snapped to a multiple of 2^-bits (still in [0, q]), so delta is one.
-    // snapToBits with truncation for floor (exact: d * 2^bits + 0.5 is positive and below 2^31),
-    // which keeps this function free of a libm call.
-    if (const int bits = precisionBits(s.mipmapPrecisionBits); bits != 0) [[unlikely]] {
-      const float scale = float(1 << bits);
-      d = float(int32_t(d * scale + 0.5f)) * (1.0f / scale);
-    }
+    d = snapMipCoordinate(s, d);
     const int fl = int(d);
     c.hi = fl;
     c.lo = fl + 1 > q ? q : fl + 1;

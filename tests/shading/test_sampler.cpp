@@ -1,9 +1,11 @@
 // Texture sampling against hand-computed texel addresses and weights, and SIMD against scalar.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "tessera/shading/color.h"
@@ -245,6 +247,66 @@ Texture2D coordTexture(int w, int h) {
 }
 
 }  // namespace
+
+TEST(Sampler, LevelHintNeverChangesTheResult) {
+  // sample2DHinted starts filtering on a guessed level before lambda is known and keeps the
+  // result only when it is sample2D's own computation. Any guess, right or wrong, must give
+  // sample2D's bits: lambdas on integers, between levels, beyond the last level, below 0, NaN;
+  // with and without mip fraction snapping; on a power-of-two repeat texture (the fast path) and on
+  // textures it must decline (NPOT, clamp).
+  const bool avx2 = detail::avx2Enabled();
+  std::mt19937 rng(23);
+  std::vector<uint8_t> px(64 * 64 * 4);
+  for (auto& b : px) b = uint8_t(rng());
+  Texture2D pot = Texture2D::fromPixels(64, 32, 4, 1, px.data(), false);
+  Texture2D npot = Texture2D::fromPixels(37, 23, 4, 1, px.data(), false);
+  std::uniform_real_distribution<float> c(-2.0f, 3.0f), frac(0.0f, 1.0f);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  int fastKept = 0;
+  for (bool useAvx2 : {true, false}) {
+    detail::setAvx2Enabled(useAvx2 && avx2);
+    for (const Texture2D* t : {&pot, &npot}) {
+      for (int bits : {0, 4}) {
+        for (AddressMode wrap : {AddressMode::repeat, AddressMode::clampToEdge}) {
+          Sampler s;
+          s.addressModeU = s.addressModeV = wrap;
+          s.mipmapPrecisionBits = bits;
+          const int q = t->levels() - 1;
+          std::vector<float> lambdas = {-3.0f, 0.0f, 0.5f, 1.0f, float(q) - 1.0f, float(q),
+                                        float(q) + 2.0f, nan};
+          for (int i = 0; i < 20; ++i) lambdas.push_back(float(q + 1) * frac(rng) - 0.5f);
+          for (float lambda : lambdas) {
+            for (int hint = -2; hint <= q + 2; ++hint) {
+              float u[4], v[4];
+              for (int k = 0; k < 4; ++k) u[k] = c(rng), v[k] = c(rng);
+              const Q lq(lambda);
+              auto a = detail::sample2DHinted(*t, s, Q::load(u), Q::load(v), lq, glm::ivec2(0),
+                                              hint);
+              auto b = detail::sample2D(*t, s, Q::load(u), Q::load(v), lq);
+              auto r = detail::sample2D(*t, s, S::load(u), S::load(v), S(lambda));
+              ASSERT_TRUE(sameBits(a, b)) << "lambda " << lambda << " hint " << hint;
+              ASSERT_TRUE(sameBits(a, r)) << "lambda " << lambda << " hint " << hint;
+              const float d = std::isnan(lambda) ? 0.0f : std::clamp(lambda, 0.0f, float(q));
+              fastKept += useAvx2 && avx2 && t == &pot && wrap == AddressMode::repeat &&
+                          bits == 0 && int(d) == hint && d < float(q);
+            }
+          }
+        }
+      }
+    }
+  }
+  detail::setAvx2Enabled(avx2);
+  // Lambdas of the same quad in different lanes take sample2D as well.
+  Sampler s;
+  float u[4] = {0.1f, 0.2f, 0.3f, 0.4f}, v[4] = {0.5f, 0.6f, 0.7f, 0.8f}, l[4] = {1.2f, 1.2f,
+                                                                                  1.2f, 2.7f};
+  EXPECT_TRUE(sameBits(
+      detail::sample2DHinted(pot, s, Q::load(u), Q::load(v), Q::load(l), glm::ivec2(0), 1),
+      detail::sample2D(pot, s, S::load(u), S::load(v), S::load(l))));
+  if (avx2) {
+    EXPECT_GT(fastKept, 15);  // right guesses (the kept fast path) were among them
+  }
+}
 
 TEST(Sampler, NewFeaturesSimdAndScalarAgreeToTheBit) {
   // Anisotropic filtering (implicit per-quad and per-pixel LOD, textureGrad), offsets, sub-texel

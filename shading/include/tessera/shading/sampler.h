@@ -29,6 +29,8 @@
 #pragma once
 
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <type_traits>
 
 #include <glm/glm.hpp>
@@ -113,6 +115,31 @@ inline T snapToBits(T x, int bits) {
 template <class T>
 glm::vec<4, T> sample2D(const Texture2D& tex, const Sampler& s, T u, T v, T lambda,
                         glm::ivec2 offset = glm::ivec2(0));
+
+/// sample2D with a guess of floor(lambda) (the level to start reading before lambda is known).
+/// Same result as sample2D for any guess; a right one is faster.
+glm::vec<4, simd::qfloat> sample2DHinted(const Texture2D& tex, const Sampler& s, simd::qfloat u,
+                                         simd::qfloat v, simd::qfloat lambda, glm::ivec2 offset,
+                                         int levelHint);
+
+/// floor(log2(rho)) + floor(bias) of lane 0 from the exponent of rho^2 (or of rho with maxAbs):
+/// integer operations only, a guess of the level that lambda will select.
+template <class T>
+inline int levelHint(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy, float width, float height,
+                     float bias) {
+  const T dudx = dsdx * T(width), dvdx = dtdx * T(height);
+  const T dudy = dsdy * T(width), dvdy = dtdy * T(height);
+  int e;
+  if (s.lodApproximation == LodApproximation::exact) {
+    const float m = max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy)[0];
+    e = (int((std::bit_cast<uint32_t>(m) >> 23) & 0xffu) - 127) >> 1;  // floor(E / 2)
+  } else {
+    const float m = max(max(abs(dudx), abs(dvdx)), max(abs(dudy), abs(dvdy)))[0];
+    e = int((std::bit_cast<uint32_t>(m) >> 23) & 0xffu) - 127;
+  }
+  const float b = s.mipLodBias + bias;
+  return e + (b >= 0.0f ? int(b) : -int(-b) - 1);  // |b| <= 16 after clamping; a guess anyway
+}
 
 /// One lane of textureGather: the component `comp` of the four texels of level 0's linear 2 x 2
 /// footprint at (s, t), in the order (i0, j1), (i1, j1), (i1, j0), (i0, j0), each texel moved by
@@ -269,6 +296,12 @@ inline glm::vec<4, T> sampleWithDerivatives(const Texture2D& tex, const Sampler&
     return sampleAnisotropic(tex, s, uv, dsdx, dtdx, dsdy, dtdy, bias, offset);
   const T lambda = biasAndClamp(
       s, lambdaBase(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()), float(tex.height())), bias);
+  if constexpr (std::is_same_v<T, simd::qfloat>) {
+    if (s.lodDerivatives == LodDerivatives::perQuad)
+      return sample2DHinted(tex, s, uv.x, uv.y, lambda, offset,
+                            levelHint(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()),
+                                      float(tex.height()), bias));
+  }
   return sample2D(tex, s, uv.x, uv.y, lambda, offset);
 }
 
