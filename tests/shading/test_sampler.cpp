@@ -9,6 +9,7 @@
 #include <random>
 
 #include "tessera/shading/color.h"
+#include "tessera/shading/exactmath.h"
 #include "tessera/shading/sampler.h"
 #include "tessera/shading/texture3d.h"
 #include "tessera/shading/texture_cube.h"
@@ -122,6 +123,38 @@ TEST(Sampler, NearestLevelRuleAtExactHalfLevels) {
   EXPECT_FLOAT_EQ(level(99.0f), 4.0f);  // clamped to the last level
   s.mipmapMode = MipmapMode::linear;
   EXPECT_NEAR(level(1.25f), 1.25f, 1e-5f);  // 0.75 of level 1 + 0.25 of level 2
+}
+
+TEST(Sampler, LodHalfLog2AgainstDoublePrecision) {
+  // lambda_base = log2(rho^2) / 2 through the table-based lodHalfLog2, against exact::log2 in
+  // double: absolute error below 2^-23 where |lambda| < 1, below one float ulp of lambda beyond;
+  // exact on powers of two; the special values as log2 defines them.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> mant(1.0f, 2.0f);
+  std::uniform_int_distribution<int> ex(-149, 127);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const float x = std::ldexp(mant(rng), ex(rng));
+    if (!(x > 0.0f) || std::isinf(x)) continue;
+    const double want = 0.5 * exact::log2(double(x));
+    const float got = detail::lodHalfLog2(x);
+    const double bound =
+        std::abs(want) < 1.0 ? std::ldexp(1.0, -23) : double(std::nextafter(float(std::abs(want)),
+                                                                   INFINITY) - float(std::abs(want)));
+    ASSERT_LE(std::abs(double(got) - want), bound) << "x = " << x;
+    worst = std::max(worst, std::abs(double(got) - want));
+  }
+  for (int k = -149; k <= 127; ++k) {
+    ASSERT_EQ(detail::lodHalfLog2(std::ldexp(1.0f, k)), 0.5f * float(k)) << "2^" << k;
+  }
+  // Just below and above 1, where log2 crosses 0 (magnification against minification).
+  EXPECT_LT(detail::lodHalfLog2(std::nextafter(1.0f, 0.0f)), 0.0f);
+  EXPECT_GT(detail::lodHalfLog2(std::nextafter(1.0f, 2.0f)), 0.0f);
+  EXPECT_EQ(detail::lodHalfLog2(0.0f), -INFINITY);
+  EXPECT_EQ(detail::lodHalfLog2(INFINITY), INFINITY);
+  EXPECT_TRUE(std::isnan(detail::lodHalfLog2(-1.0f)));
+  EXPECT_TRUE(std::isnan(detail::lodHalfLog2(std::numeric_limits<float>::quiet_NaN())));
+  RecordProperty("worst_abs_error", std::to_string(worst));
 }
 
 TEST(Sampler, ImplicitLodFromQuadDerivatives) {

@@ -147,20 +147,67 @@ inline int levelHint(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy, float wid
 glm::vec4 gatherLane(const Texture2D& tex, const Sampler& s, float sc, float tc, int comp,
                      glm::ivec2 offset, const glm::ivec2* offsets);
 
+/// The table of lodHalfLog2: for c_j = 1 + j / 128, log2(c_j) and 1 / c_j rounded to float
+/// (computed once from tessera::exact's double log2, so the same on every machine).
+struct HalfLog2Table {
+  float log2c[128];
+  float invc[128];
+};
+extern const HalfLog2Table kHalfLog2Table;
+
+/// log2(x) / 2, i.e. log2(sqrt(x)), for the isotropic LOD lambda_base = log2(rho) from
+/// x = rho^2: no square root and no division on the lookup's critical path. x = 2^e m with
+/// m in [c_j, c_j + 2^-7); log2(x) = e + log2(c_j) + log2(1 + r), r = (m - c_j) / c_j (m - c_j
+/// is exact), the last by its series to r^4 (truncation below 1e-11). Absolute error below 2^-23
+/// where |lambda| < 1 and below one ulp of lambda beyond; exact at powers of two (where lambda is
+/// a multiple of 1/2). 0 -> -inf, +inf -> +inf, negative or NaN -> NaN.
+inline float lodHalfLog2(float x) {
+  uint32_t b = std::bit_cast<uint32_t>(x);
+  if (b - 1u >= 0x7f7fffffu) [[unlikely]] {  // 0, +inf, NaN, negative (the sign bit)
+    if (x == 0.0f) return -__builtin_inff();
+    return x > 0.0f ? x : __builtin_nanf("");
+  }
+  int e = int(b >> 23) - 127;
+  if (b < 0x00800000u) [[unlikely]] {  // subnormal: scale by 2^23 (exact)
+    b = std::bit_cast<uint32_t>(x * 8388608.0f);
+    e = int(b >> 23) - 127 - 23;
+  }
+  const uint32_t j = (b >> 16) & 127u;
+  const float m = std::bit_cast<float>((b & 0x007fffffu) | 0x3f800000u);
+  const float c = std::bit_cast<float>(0x3f800000u | (j << 16));  // 1 + j / 128
+  const float r = (m - c) * kHalfLog2Table.invc[j];
+  // log2(1 + r) = r (k1 + k2 r + k3 r^2 + k4 r^3), k_n = (-1)^(n+1) / (n ln 2); Estrin's scheme.
+  const float r2 = r * r;
+  const float p = (1.44269504f + r * -0.72134752f) + r2 * (0.48089835f + r * -0.36067376f);
+  // The fraction first (in [0, 1], error near 2^-24), then the exponent: one rounding of the sum.
+  return 0.5f * (float(e) + (kHalfLog2Table.log2c[j] + r * p));
+}
+
+/// lodHalfLog2 on every lane (once when the lanes agree, as with per-quad derivatives).
+template <class T>
+inline T lodHalfLog2Lanes(T x) {
+  if constexpr (std::is_same_v<T, float>) {
+    return lodHalfLog2(x);
+  } else {
+    const float x0 = x[0];
+    if (all(x == T(x0))) return T(lodHalfLog2(x0));
+    alignas(16) float v[4];
+    x.store(v);
+    for (float& f : v) f = lodHalfLog2(f);
+    return T::load(v);
+  }
+}
+
 /// lambda_base from the derivatives of (s, t) in normalized coordinates (isotropic).
 template <class T>
 inline T lambdaBase(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy, float width, float height) {
   T dudx = dsdx * T(width), dvdx = dtdx * T(height);
   T dudy = dsdy * T(width), dvdy = dtdy * T(height);
-  T rho;
   if (s.lodApproximation == LodApproximation::exact) {
-    // max(sqrt(a), sqrt(b)) == sqrt(max(a, b)) exactly (sqrt is monotonic and correctly rounded):
-    // one square root instead of two.
-    rho = sqrt(max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy));
-  } else {
-    rho = max(max(abs(dudx), abs(dvdx)), max(abs(dudy), abs(dvdy)));
+    // log2(max(sqrt(a), sqrt(b))) = log2(max(a, b)) / 2: no square root.
+    return lodHalfLog2Lanes(max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy));
   }
-  return log2(rho);
+  return log2(max(max(abs(dudx), abs(dvdx)), max(abs(dudy), abs(dvdy))));
 }
 
 /// The anisotropic footprint of one lookup (Vulkan's "Scale Factor Operation" and its example
