@@ -283,7 +283,7 @@ class QuadShader {
   void storeDepth(const QuadRows& rows, int32_t qx, T z, T stored, unsigned mask, bool full) const {
     if (full) {
       // The tile owns all four pixels: write back the old values where the mask is clear.
-      select(qbool_for<T>::fromBits(mask), z, stored)
+      (mask == 15u ? z : select(qbool_for<T>::fromBits(mask), z, stored))
           .store2x2(rows.depth[0] + qx, rows.depth[1] + qx);
       return;
     }
@@ -304,6 +304,10 @@ class QuadShader {
       auto* r0 = reinterpret_cast<uint32_t*>(rows.color[0]) + qx;
       auto* r1 = reinterpret_cast<uint32_t*>(rows.color[1]) + qx;
       if (full) {
+        if (mask == 15u) {
+          px.store2x2(r0, r1);  // the whole quad: no need to read what is there
+          return;
+        }
         I old = I::load2x2(r0, r1);
         select(qbool_for<T>::fromBits(mask), px, old).store2x2(r0, r1);
         return;
