@@ -4,6 +4,7 @@ add_library(tessera_raster STATIC
   src/bin.cpp
   src/clip.cpp
   src/pipeline.cpp
+  src/resolve_avx2.cpp
   src/setup.cpp
   src/target.cpp
   src/threading.cpp
@@ -20,6 +21,8 @@ if(TESSERA_SCHEDULER STREQUAL "tbb")
 else()
   target_link_libraries(tessera_raster PUBLIC Threads::Threads)
 endif()
+# Pass 1 of hidden-surface removal in AVX2 (resolve_avx2.h), called only on CPUs that have it.
+set_source_files_properties(src/resolve_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mpopcnt")
 set_target_properties(tessera_raster PROPERTIES EXPORT_NAME raster OUTPUT_NAME tessera_raster)
 install(TARGETS tessera_raster EXPORT tesseraTargets)
 install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -45,7 +45,7 @@ bool avx2Default() {
   const char* v = std::getenv("TESSERA_AVX2");
   if (v && (std::strcmp(v, "0") == 0 || std::strcmp(v, "off") == 0)) return false;
   __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
 }
 std::atomic<bool> gAvx2{avx2Default()};
 
@@ -192,7 +192,7 @@ glm::vec<4, T> perLane(const Texture2D& tex, const Sampler& s, T u, T v, T lambd
 bool avx2Enabled() { return gAvx2.load(); }
 void setAvx2Enabled(bool on) {
   __builtin_cpu_init();
-  gAvx2.store(on && __builtin_cpu_supports("avx2"));
+  gAvx2.store(on && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt"));
 }
 
 template <>

@@ -176,3 +176,45 @@ TEST(HiddenSurfaceRemoval, SameBytesAsShadingEveryFragmentInOrder) {
   }
   setSimdEnabled(true);
 }
+
+TEST(HiddenSurfaceRemoval, Avx2PassOneMatchesTheQuadPath) {
+  // Pass 1 runs on rows of eight pixels in AVX2 where the CPU has it (resolve_avx2.h), and on
+  // quads otherwise. Both must leave the same colour, depth and statistics: every compare op,
+  // both conventions (GL flips rows), a scissor with odd edges, a depth range that clamps, and a
+  // depth buffer holding NaN in places (the ordered and unordered compares differ there).
+  std::vector<TestVertex> v = busyScene();
+  for (auto& tv : v) tv.color.w = 1.0f;
+  const bool avx2 = detail::avx2Enabled();
+  if (!avx2) GTEST_SKIP() << "this CPU has no AVX2: only the quad path exists here";
+  int compared = 0;
+  for (int op = 0; op < 8; ++op) {
+    for (Convention conv : {Convention::vulkan, Convention::gl}) {
+      for (bool write : {true, false}) {
+        PipelineState st;
+        st.convention = conv;
+        st.depth = {true, write, CompareOp(op)};
+        st.scissor = Rect{13, 7, 301, 239};
+        st.viewport = Viewport{0, 0, 333, 257, 0.2f, 0.9f};
+        std::vector<uint8_t> result[2];
+        DrawStats stats[2];
+        for (int pass = 0; pass < 2; ++pass) {
+          detail::setAvx2Enabled(pass == 0);
+          ColorTarget c(333, 257, Format::rgba8Unorm);
+          DepthTarget d(333, 257);
+          d.clear(0.5f);
+          for (int y = 0; y < 257; y += 3) d.data()[size_t(y) * 333 + size_t(y % 333)] = NAN;
+          stats[pass] = drawList(v, st, Framebuffer{&c, &d}, ColorFS{});
+          result[pass].assign(c.data(), c.data() + c.sizeBytes());
+          const uint8_t* db = reinterpret_cast<const uint8_t*>(d.data());
+          result[pass].insert(result[pass].end(), db, db + size_t(333) * 257 * 4);
+        }
+        EXPECT_TRUE(result[0] == result[1]) << "op " << op << " gl " << (conv == Convention::gl);
+        EXPECT_EQ(stats[0].earlyRejected, stats[1].earlyRejected) << "op " << op;
+        EXPECT_EQ(stats[0].fragments, stats[1].fragments) << "op " << op;
+        ++compared;
+      }
+    }
+  }
+  detail::setAvx2Enabled(avx2);
+  EXPECT_EQ(compared, 32);
+}

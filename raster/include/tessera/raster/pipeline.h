@@ -36,11 +36,13 @@
 #include "tessera/raster/clip.h"
 #include "tessera/raster/fragment.h"
 #include "tessera/raster/quad.h"
+#include "tessera/raster/resolve_avx2.h"
 #include "tessera/raster/setup.h"
 #include "tessera/raster/state.h"
 #include "tessera/raster/target.h"
 #include "tessera/raster/threading.h"
 #include "tessera/raster/trace.h"
+#include "tessera/shading/sampler.h"
 
 namespace tessera {
 
@@ -102,6 +104,36 @@ inline void outputToWindow(const TargetView& tv, int32_t x, int32_t y, int32_t& 
   wy = tv.flipY ? tv.height - 1 - y : y;
 }
 
+/// The AVX2 pass 1's view of triangle `t` in a tile (resolve_avx2.h).
+inline ResolveJob resolveJob(const DrawPlan& plan, const TriangleSetup& t, const PixelRect& area,
+                             uint32_t* winner, int32_t ox, int32_t oy, uint32_t k) {
+  ResolveJob j;
+  for (int e = 0; e < 3; ++e) {
+    j.edgeC[e] = t.edge[e].c;
+    j.edgeA[e] = t.edge[e].a;
+    j.edgeB[e] = t.edge[e].b;
+  }
+  j.refX = t.refX, j.refY = t.refY;
+  j.l1r = t.l1r, j.l1x = t.l1x, j.l1y = t.l1y;
+  j.l2r = t.l2r, j.l2x = t.l2x, j.l2y = t.l2y;
+  j.z0 = t.z0, j.dz1 = t.dz1, j.dz2 = t.dz2;
+  j.x0 = std::max(t.bbox.x0, area.x0), j.y0 = std::max(t.bbox.y0, area.y0);
+  j.x1 = std::min(t.bbox.x1, area.x1), j.y1 = std::min(t.bbox.y1, area.y1);
+  j.minDepth = plan.shade.minDepth, j.maxDepth = plan.shade.maxDepth;
+  const TargetView& tv = plan.target;
+  j.depth = tv.depth;
+  j.depthPitch = int64_t(tv.depthPitch);
+  j.width = tv.width, j.height = tv.height;
+  j.flipY = tv.flipY;
+  j.depthTest = plan.shade.depth.testEnable && tv.depth;
+  j.depthWrite = plan.shade.depth.writeEnable;
+  j.compareOp = int(plan.shade.depth.compareOp);
+  j.winner = winner;
+  j.ox = ox, j.oy = oy;
+  j.k = k;
+  return j;
+}
+
 template <class T, class VS, class FS, class Trace>
 DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Trace* trace) {
   using VF = std::invoke_result_t<const VS&, uint32_t, glm::vec4&>;
@@ -122,6 +154,8 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
   // shading in submission order; the functor just runs less often.
   constexpr bool kPure = !fsDiscards<FS>() && !fsWritesDepth<FS>() && !fsHasSideEffects<FS>();
   const bool hsr = kPure && !plan.shade.blend.enable;
+  // Pass 1 on rows of eight pixels where the CPU has AVX2 (resolve_avx2.h: the same results).
+  const bool avx2Resolve = hsr && avx2Enabled();
 
   parallelFor(size_t(grid.count()), [&](size_t tile) {
     const int32_t tx = int32_t(tile) % grid.tilesX, ty = int32_t(tile) / grid.tilesX;
@@ -186,6 +220,13 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
         used.y0 = std::min(used.y0, std::max(t.bbox.y0, area.y0));
         used.x1 = std::max(used.x1, std::min(t.bbox.x1, area.x1));
         used.y1 = std::max(used.y1, std::min(t.bbox.y1, area.y1));
+        if constexpr (!Trace::enabled && std::is_same_v<T, simd::qfloat>) {
+          if (avx2Resolve) {
+            stats.earlyRejected += resolveTriangleAvx2(resolveJob(plan, t, area, winner.data(),
+                                                                  ox, oy, k));
+            return;
+          }
+        }
         rasterizeTriangle<T>(
             t, area, rowsOf, [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
               shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy, stats);

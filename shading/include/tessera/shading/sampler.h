@@ -89,7 +89,8 @@ inline constexpr float kMaxSamplerAnisotropy = 16.0f;
 
 namespace detail {
 
-/// Whether the SIMD lanes' sampler uses its AVX2 kernels (on CPUs that have AVX2; the environment
+/// Whether the SIMD lanes use the AVX2 kernels, the sampler's and pass 1 of hidden-surface removal
+/// (on CPUs that have AVX2 and POPCNT; the environment
 /// variable TESSERA_AVX2=0 turns them off). Same bits either way; the switch is for tests.
 bool avx2Enabled();
 void setAvx2Enabled(bool on);
