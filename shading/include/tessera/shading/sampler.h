@@ -393,7 +393,7 @@ inline glm::vec<4, T> gather(const Texture2D& tex, const Sampler& s, const glm::
 /// texture(sampler2D, P [, bias]): implicit LOD from the quad's derivatives of P.
 template <class T>
 requires is_quad_lane_v<T>
-inline glm::vec<4, T> texture(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv,
+[[gnu::always_inline]] inline glm::vec<4, T> texture(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv,
                               float bias = 0.0f) {
   T dsdx, dtdx, dsdy, dtdy;
   detail::implicitDerivatives(s, uv, dsdx, dtdx, dsdy, dtdy);
