@@ -41,8 +41,10 @@ inline int64_t max0(int64_t v) { return v > 0 ? v : 0; }
 uint64_t resolveTriangleAvx2(const ResolveJob& j) {
   uint64_t rejected = 0;
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m256 l1r = _mm256_set1_ps(j.l1r), l1x = _mm256_set1_ps(j.l1x), l1y = _mm256_set1_ps(j.l1y);
-  const __m256 l2r = _mm256_set1_ps(j.l2r), l2x = _mm256_set1_ps(j.l2x), l2y = _mm256_set1_ps(j.l2y);
+  const __m256 l1r = _mm256_set1_ps(j.l1r), l1x = _mm256_set1_ps(j.l1x),
+               l1y = _mm256_set1_ps(j.l1y);
+  const __m256 l2r = _mm256_set1_ps(j.l2r), l2x = _mm256_set1_ps(j.l2x),
+               l2y = _mm256_set1_ps(j.l2y);
   const __m256 z0 = _mm256_set1_ps(j.z0), dz1 = _mm256_set1_ps(j.dz1), dz2 = _mm256_set1_ps(j.dz2);
   const __m256 minD = _mm256_set1_ps(j.minDepth), maxD = _mm256_set1_ps(j.maxDepth);
   const __m256i kv = _mm256_set1_epi32(int32_t(j.k));
@@ -78,11 +80,12 @@ uint64_t resolveTriangleAvx2(const ResolveJob& j) {
         for (int e = 0; e < 3; ++e) {
           if (!crosses[e]) continue;
           const int32_t base = int32_t(origin[e] + int64_t(y - by) * j.edgeB[e]);
-          const __m256i v = _mm256_add_epi32(_mm256_set1_epi32(base),
-                                             _mm256_mullo_epi32(lane, _mm256_set1_epi32(j.edgeA[e])));
+          const __m256i v = _mm256_add_epi32(
+              _mm256_set1_epi32(base), _mm256_mullo_epi32(lane, _mm256_set1_epi32(j.edgeA[e])));
           neg = _mm256_or_si256(neg, v);
         }
-        const __m256 cov = _mm256_castsi256_ps(_mm256_andnot_si256(_mm256_srai_epi32(neg, 31), cols));
+        const __m256 cov =
+            _mm256_castsi256_ps(_mm256_andnot_si256(_mm256_srai_epi32(neg, 31), cols));
         const int covBits = _mm256_movemask_ps(cov);
         if (!covBits) continue;
         // z exactly as barycentricsAndDepth: l = (lr + lx dx) + ly dy; z = (z0 + l1 dz1) + l2 dz2.

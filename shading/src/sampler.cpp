@@ -258,9 +258,8 @@ glm::vec<4, simd::qfloat> sample2DHinted(const Texture2D& tex, const Sampler& s,
     const int32_t width[2] = {h.width, l.width}, height[2] = {h.height, l.height};
     const int shift[2] = {__builtin_ctz(uint32_t(h.width)), __builtin_ctz(uint32_t(l.width))};
     __m128 o[4];
-    trilinearPotRepeatAvx2(tex.bytes(), levelOffset, width, height, shift, u.v, v.v,
-                           d - float(fl), offset.x, offset.y,
-                           precisionBits(s.subTexelPrecisionBits), o);
+    trilinearPotRepeatAvx2(tex.bytes(), levelOffset, width, height, shift, u.v, v.v, d - float(fl),
+                           offset.x, offset.y, precisionBits(s.subTexelPrecisionBits), o);
     if (float(fl) <= d && d < float(fl + 1) && all(lambda == simd::qfloat(l0))) [[likely]]
       return {simd::qfloat(o[0]), simd::qfloat(o[1]), simd::qfloat(o[2]), simd::qfloat(o[3])};
   }

@@ -1,6 +1,7 @@
 // tessera against Mesa llvmpipe on the same scenes, size and thread count, in one run.
 //
-//   build/tests/bench/bench_scenes [--threads N] [--frames N] [--size WxH] [--material-cull] [scene ...]
+//   build/tests/bench/bench_scenes [--threads N] [--frames N] [--size WxH] [--material-cull] [scene
+//   ...]
 //
 // Default scenes: ../shared/bench/grid32, grid512 and the DamagedHelmet and FlightHelmet models.
 // Both renderers draw the `basecolor` view with no sRGB (`--linear`): trilinear-textured, depth
@@ -12,18 +13,19 @@
 // material's doubleSided decides, as `tessera render` does by default).
 //
 // glibc's heap trimming is switched off for the whole process (mallopt below). llvmpipe frees and
-// reallocates tens of MiB per frame (vertex and bin storage); with the default thresholds glibc hands
-// that memory back to the kernel after every frame and the next frame page-faults it in again. That
-// made grid512 run at ~190 ms on llvmpipe instead of the ~115 ms it takes once glibc has raised its
-// thresholds by itself (which it does after the first large free: a second GL scene in the same
-// process ran fast). Fixed thresholds give llvmpipe its steady state from the first frame; tessera
-// keeps its per-thread scratch memory between frames and is unaffected (measured: within 2%).
+// reallocates tens of MiB per frame (vertex and bin storage); with the default thresholds glibc
+// hands that memory back to the kernel after every frame and the next frame page-faults it in
+// again. That made grid512 run at ~190 ms on llvmpipe instead of the ~115 ms it takes once glibc
+// has raised its thresholds by itself (which it does after the first large free: a second GL scene
+// in the same process ran fast). Fixed thresholds give llvmpipe its steady state from the first
+// frame; tessera keeps its per-thread scratch memory between frames and is unaffected (measured:
+// within 2%).
+#include <malloc.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <malloc.h>
 #include <string>
 #include <vector>
 

@@ -139,8 +139,9 @@ TEST(Sampler, LodHalfLog2AgainstDoublePrecision) {
     const double want = 0.5 * exact::log2(double(x));
     const float got = detail::lodHalfLog2(x);
     const double bound =
-        std::abs(want) < 1.0 ? std::ldexp(1.0, -23) : double(std::nextafter(float(std::abs(want)),
-                                                                   INFINITY) - float(std::abs(want)));
+        std::abs(want) < 1.0
+            ? std::ldexp(1.0, -23)
+            : double(std::nextafter(float(std::abs(want)), INFINITY) - float(std::abs(want)));
     ASSERT_LE(std::abs(double(got) - want), bound) << "x = " << x;
     worst = std::max(worst, std::abs(double(got) - want));
   }
@@ -305,16 +306,16 @@ TEST(Sampler, LevelHintNeverChangesTheResult) {
           s.addressModeU = s.addressModeV = wrap;
           s.mipmapPrecisionBits = bits;
           const int q = t->levels() - 1;
-          std::vector<float> lambdas = {-3.0f, 0.0f, 0.5f, 1.0f, float(q) - 1.0f, float(q),
-                                        float(q) + 2.0f, nan};
+          std::vector<float> lambdas = {
+              -3.0f, 0.0f, 0.5f, 1.0f, float(q) - 1.0f, float(q), float(q) + 2.0f, nan};
           for (int i = 0; i < 20; ++i) lambdas.push_back(float(q + 1) * frac(rng) - 0.5f);
           for (float lambda : lambdas) {
             for (int hint = -2; hint <= q + 2; ++hint) {
               float u[4], v[4];
               for (int k = 0; k < 4; ++k) u[k] = c(rng), v[k] = c(rng);
               const Q lq(lambda);
-              auto a = detail::sample2DHinted(*t, s, Q::load(u), Q::load(v), lq, glm::ivec2(0),
-                                              hint);
+              auto a =
+                  detail::sample2DHinted(*t, s, Q::load(u), Q::load(v), lq, glm::ivec2(0), hint);
               auto b = detail::sample2D(*t, s, Q::load(u), Q::load(v), lq);
               auto r = detail::sample2D(*t, s, S::load(u), S::load(v), S(lambda));
               ASSERT_TRUE(sameBits(a, b)) << "lambda " << lambda << " hint " << hint;
@@ -331,11 +332,11 @@ TEST(Sampler, LevelHintNeverChangesTheResult) {
   detail::setAvx2Enabled(avx2);
   // Lambdas of the same quad in different lanes take sample2D as well.
   Sampler s;
-  float u[4] = {0.1f, 0.2f, 0.3f, 0.4f}, v[4] = {0.5f, 0.6f, 0.7f, 0.8f}, l[4] = {1.2f, 1.2f,
-                                                                                  1.2f, 2.7f};
-  EXPECT_TRUE(sameBits(
-      detail::sample2DHinted(pot, s, Q::load(u), Q::load(v), Q::load(l), glm::ivec2(0), 1),
-      detail::sample2D(pot, s, S::load(u), S::load(v), S::load(l))));
+  float u[4] = {0.1f, 0.2f, 0.3f, 0.4f}, v[4] = {0.5f, 0.6f, 0.7f, 0.8f},
+        l[4] = {1.2f, 1.2f, 1.2f, 2.7f};
+  EXPECT_TRUE(
+      sameBits(detail::sample2DHinted(pot, s, Q::load(u), Q::load(v), Q::load(l), glm::ivec2(0), 1),
+               detail::sample2D(pot, s, S::load(u), S::load(v), S::load(l))));
   if (avx2) {
     EXPECT_GT(fastKept, 15);  // right guesses (the kept fast path) were among them
   }

@@ -222,8 +222,8 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
         used.y1 = std::max(used.y1, std::min(t.bbox.y1, area.y1));
         if constexpr (!Trace::enabled && std::is_same_v<T, simd::qfloat>) {
           if (avx2Resolve) {
-            stats.earlyRejected += resolveTriangleAvx2(resolveJob(plan, t, area, winner.data(),
-                                                                  ox, oy, k));
+            stats.earlyRejected +=
+                resolveTriangleAvx2(resolveJob(plan, t, area, winner.data(), ox, oy, k));
             return;
           }
         }

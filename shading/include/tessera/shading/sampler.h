@@ -346,9 +346,9 @@ inline glm::vec<4, T> sampleWithDerivatives(const Texture2D& tex, const Sampler&
       s, lambdaBase(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()), float(tex.height())), bias);
   if constexpr (std::is_same_v<T, simd::qfloat>) {
     if (s.lodDerivatives == LodDerivatives::perQuad)
-      return sample2DHinted(tex, s, uv.x, uv.y, lambda, offset,
-                            levelHint(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()),
-                                      float(tex.height()), bias));
+      return sample2DHinted(
+          tex, s, uv.x, uv.y, lambda, offset,
+          levelHint(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()), float(tex.height()), bias));
   }
   return sample2D(tex, s, uv.x, uv.y, lambda, offset);
 }
@@ -393,8 +393,8 @@ inline glm::vec<4, T> gather(const Texture2D& tex, const Sampler& s, const glm::
 /// texture(sampler2D, P [, bias]): implicit LOD from the quad's derivatives of P.
 template <class T>
 requires is_quad_lane_v<T>
-[[gnu::always_inline]] inline glm::vec<4, T> texture(const Texture2D& tex, const Sampler& s, const glm::vec<2, T>& uv,
-                              float bias = 0.0f) {
+[[gnu::always_inline]] inline glm::vec<4, T> texture(const Texture2D& tex, const Sampler& s,
+                                                     const glm::vec<2, T>& uv, float bias = 0.0f) {
   T dsdx, dtdx, dsdy, dtdy;
   detail::implicitDerivatives(s, uv, dsdx, dtdx, dsdy, dtdy);
   return detail::sampleWithDerivatives(tex, s, uv, dsdx, dtdx, dsdy, dtdy, bias, glm::ivec2(0));
