@@ -218,3 +218,28 @@ TEST(HiddenSurfaceRemoval, Avx2PassOneMatchesTheQuadPath) {
   detail::setAvx2Enabled(avx2);
   EXPECT_EQ(compared, 32);
 }
+
+TEST(Trace, TracedOpaqueDrawWritesTheSameBytesAsTheUntracedOne) {
+  // Opaque pure shading takes hidden-surface removal; untraced, its pass 1 may run in AVX2 while a
+  // traced draw records it quad by quad. The bytes must not differ.
+  std::vector<TestVertex> v = busyScene();
+  for (auto& tv : v) tv.color.w = 1.0f;
+  for (Convention conv : {Convention::vulkan, Convention::gl}) {
+    DrawCall call;
+    call.state.convention = conv;
+    call.state.depth = {true, true, CompareOp::less};
+    call.vertexCount = uint32_t(v.size());
+    ColorTarget a(333, 257, Format::rgba8Unorm), b(333, 257, Format::rgba8Unorm);
+    DepthTarget da(333, 257), db(333, 257);
+    DrawStats sa = draw(call, Framebuffer{&a, &da}, PassVS{v.data()}, ColorFS{});
+    PixelTrace trace;
+    trace.x = 170;
+    trace.y = 101;
+    DrawStats sb = drawTraced(call, Framebuffer{&b, &db}, PassVS{v.data()}, ColorFS{}, trace);
+    EXPECT_TRUE(std::equal(a.data(), a.data() + a.sizeBytes(), b.data()));
+    EXPECT_TRUE(std::equal(da.data(), da.data() + 333 * 257, db.data()));
+    EXPECT_EQ(sa.earlyRejected, sb.earlyRejected);
+    EXPECT_EQ(sa.quads, sb.quads);
+    EXPECT_FALSE(trace.fragments.empty());
+  }
+}
