@@ -10,7 +10,6 @@
 
 #include "sampling_common.h"
 #include "tessera/shading/color.h"
-#include "tessera/shading/exactmath.h"
 #include "tessera/shading/sampler.h"
 
 namespace tessera::detail {
@@ -22,22 +21,6 @@ void bilinearPotRepeatAvx2(const uint32_t* texels, int32_t width, int32_t height
 void trilinearPotRepeatAvx2(const uint32_t* texels, const int32_t offset[2], const int32_t width[2],
                             const int32_t height[2], const int shift[2], __m128 sc, __m128 tc,
                             float delta, int offX, int offY, int snapBits, __m128 out[4]);
-
-namespace {
-
-HalfLog2Table makeHalfLog2Table() {
-  HalfLog2Table t;
-  for (int j = 0; j < 128; ++j) {
-    const double c = 1.0 + double(j) / 128.0;
-    t.log2c[j] = float(exact::log2(c));
-    t.invc[j] = float(1.0 / c);
-  }
-  return t;
-}
-
-}  // namespace
-
-const HalfLog2Table kHalfLog2Table = makeHalfLog2Table();
 
 namespace {
 

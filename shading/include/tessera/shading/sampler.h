@@ -148,13 +148,26 @@ inline int levelHint(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy, float wid
 glm::vec4 gatherLane(const Texture2D& tex, const Sampler& s, float sc, float tc, int comp,
                      glm::ivec2 offset, const glm::ivec2* offsets);
 
-/// The table of lodHalfLog2: for c_j = 1 + j / 128, log2(c_j) and 1 / c_j rounded to float
-/// (computed once from tessera::exact's double log2, so the same on every machine).
+/// The table of lodHalfLog2: for c_j = 1 + j / 128, log2(c_j) and 1 / c_j rounded to float.
+/// Built by the compiler (constant evaluation of +, -, *, / in double is IEEE's, so the table is
+/// the same bits with every compiler and on every machine): ln c = 2 atanh(t), t = (c - 1)/(c + 1)
+/// <= 1/3, summed to t^51 (truncation below 1e-24).
 struct HalfLog2Table {
   float log2c[128];
   float invc[128];
 };
-extern const HalfLog2Table kHalfLog2Table;
+constexpr HalfLog2Table makeHalfLog2Table() {
+  HalfLog2Table table{};
+  for (int j = 0; j < 128; ++j) {
+    const double c = 1.0 + double(j) / 128.0, t = (c - 1.0) / (c + 1.0), t2 = t * t;
+    double sum = 0.0, power = t;
+    for (int k = 0; k < 26; ++k, power *= t2) sum += power / double(2 * k + 1);
+    table.log2c[j] = float(2.0 * sum / 0.69314718055994530942);
+    table.invc[j] = float(1.0 / c);
+  }
+  return table;
+}
+inline constexpr HalfLog2Table kHalfLog2Table = makeHalfLog2Table();
 
 /// log2(x) / 2, i.e. log2(sqrt(x)), for the isotropic LOD lambda_base = log2(rho) from
 /// x = rho^2: no square root and no division on the lookup's critical path. x = 2^e m with
