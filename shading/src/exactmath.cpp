@@ -134,4 +134,37 @@ double cos(double x) {
 
 double tan(double x) { return sin(x) / cos(x); }
 
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// atan(t) for t >= 0 (t finite): for t > 1, pi/2 - atan(1/t); the argument halved twice with
+/// atan(t) = 2 atan(t / (1 + sqrt(1 + t^2))), so |t| <= tan(pi/16) < 0.2, then 24 terms of the
+/// Taylor series (below 1e-17).
+double atanNonNegative(double t) {
+  const bool inverted = t > 1.0;
+  if (inverted) t = 1.0 / t;
+  for (int k = 0; k < 2; ++k) t = t / (1.0 + __builtin_sqrt(1.0 + t * t));
+  const double t2 = t * t;
+  double sum = 0.0, term = t;
+  for (int n = 0; n < 24; ++n) {
+    sum += (n % 2 ? -term : term) / double(2 * n + 1);
+    term *= t2;
+  }
+  const double a = 4.0 * sum;
+  return inverted ? 0.5 * kPi - a : a;
+}
+
+}  // namespace
+
+double atan(double x) { return x < 0.0 ? -atanNonNegative(-x) : atanNonNegative(x); }
+
+double atan2(double y, double x) {
+  const double ax = x < 0 ? -x : x, ay = y < 0 ? -y : y;
+  if (ax == 0.0 && ay == 0.0) return 0.0;
+  double a = ay <= ax ? atanNonNegative(ay / ax) : 0.5 * kPi - atanNonNegative(ax / ay);
+  if (x < 0) a = kPi - a;
+  return y < 0 ? -a : a;
+}
+
 }  // namespace tessera::exact

@@ -40,10 +40,10 @@ std::vector<glm::vec<2, T>> quads(size_t n) {
   return q;
 }
 
+// texture() on the quads `q` (4096 of them), counting four lookups per quad.
 template <class T>
-void run(benchmark::State& state, const Sampler& s) {
+void run(benchmark::State& state, const Sampler& s, const std::vector<glm::vec<2, T>>& q) {
   Texture2D tex = checker();
-  auto q = quads<T>(4096);
   size_t i = 0;
   for (auto _ : state) {
     auto c = texture(tex, s, q[i++ & 4095]);
@@ -77,14 +77,16 @@ void BM_TrilinearExplicitLod(benchmark::State& state) {
 void BM_Bilinear(benchmark::State& st) {
   Sampler s;
   s.mipmapMode = MipmapMode::none;
-  run<simd::qfloat>(st, s);
+  run(st, s, quads<simd::qfloat>(4096));
 }
-void BM_Trilinear(benchmark::State& st) { run<simd::qfloat>(st, Sampler{}); }
-void BM_TrilinearScalarLanes(benchmark::State& st) { run<scalar::qfloat>(st, Sampler{}); }
+void BM_Trilinear(benchmark::State& st) { run(st, Sampler{}, quads<simd::qfloat>(4096)); }
+void BM_TrilinearScalarLanes(benchmark::State& st) {
+  run(st, Sampler{}, quads<scalar::qfloat>(4096));
+}
 void BM_TrilinearPerPixelLod(benchmark::State& st) {
   Sampler s;
   s.lodDerivatives = LodDerivatives::perPixel;
-  run<simd::qfloat>(st, s);
+  run(st, s, quads<simd::qfloat>(4096));
 }
 
 // Quads on a grazing plane: about 1 texel per pixel across (x) and 8 to 12 along (y), so an
@@ -103,30 +105,13 @@ std::vector<glm::vec<2, T>> grazingQuads(size_t n) {
 }
 
 void BM_Anisotropic8x(benchmark::State& state) {
-  Texture2D tex = checker();
-  auto q = grazingQuads<simd::qfloat>(4096);
   Sampler s;
   s.maxAnisotropy = 8.0f;
-  size_t i = 0;
-  for (auto _ : state) {
-    auto c = texture(tex, s, q[i++ & 4095]);
-    benchmark::DoNotOptimize(c);
-  }
-  state.counters["lookups/s"] =
-      benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
+  run(state, s, grazingQuads<simd::qfloat>(4096));
 }
 // The same quads without anisotropy (trilinear, the LOD of the long axis), for comparison.
 void BM_TrilinearGrazing(benchmark::State& state) {
-  Texture2D tex = checker();
-  auto q = grazingQuads<simd::qfloat>(4096);
-  Sampler s;
-  size_t i = 0;
-  for (auto _ : state) {
-    auto c = texture(tex, s, q[i++ & 4095]);
-    benchmark::DoNotOptimize(c);
-  }
-  state.counters["lookups/s"] =
-      benchmark::Counter(double(state.iterations()) * 4, benchmark::Counter::kIsRate);
+  run(state, Sampler{}, grazingQuads<simd::qfloat>(4096));
 }
 
 // A 128^2 RGBA8 cube map with its mip chain; quads of directions stepping 0.5 to 3 texels per

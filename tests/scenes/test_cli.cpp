@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.h"
 #include "tessera/raster/target.h"
 #include "tessera/scenes/image_io.h"
 
@@ -28,30 +29,7 @@ const std::string kBox = kModels + "/BoxTextured/BoxTextured.gltf";
 const std::string kVenice = std::string(TESSERA_SOURCE_DIR) +
                             "/scenes/assets/envmaps/venice_sunset_1k/venice_sunset_1k.hdr";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "tessera_cli_XXXXXX").string();
-    if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name, std::ios::binary) << text;
-    return (path / name).string();
-  }
-  /// Every file in the folder (temporary files included).
-  std::vector<std::string> files() const {
-    std::vector<std::string> r;
-    for (const auto& e : fs::directory_iterator(path)) r.push_back(e.path().filename().string());
-    return r;
-  }
-};
-
+using tessera::test::TempDir;
 std::string quote(const std::string& s) {
   std::string r = "'";
   for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);

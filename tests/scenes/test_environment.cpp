@@ -25,11 +25,13 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.h"
 #include "tessera/raster/target.h"
 #include "tessera/scenes/camera.h"
 #include "tessera/scenes/environment.h"
 #include "tessera/scenes/render.h"
 #include "tessera/scenes/scene.h"
+#include "tessera/shading/exactmath.h"
 #include "tessera/shading/texture_cube.h"
 
 using namespace tessera;
@@ -40,20 +42,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "tessera_env_XXXXXX").string();
-    if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
-
+using tessera::test::TempDir;
 /// A float texture (one level) of w x h texels from f(x, y).
 Texture2D floatTexture(int w, int h, const std::function<glm::vec4(int, int)>& f) {
   std::vector<float> px(size_t(w) * size_t(h) * 4);
@@ -209,13 +198,13 @@ TEST(environmentMapping, RoundTripAndAtan2) {
     const double a = -kPi + 2.0 * kPi * (k + 0.37) / 2000.0;
     for (double r : {1e-3, 1.0, 7e3}) {
       const double y = r * std::sin(a), x = r * std::cos(a);
-      EXPECT_NEAR(atan2Exact(y, x), std::atan2(y, x), 2e-15) << y << "," << x;
+      EXPECT_NEAR(exact::atan2(y, x), std::atan2(y, x), 2e-15) << y << "," << x;
     }
   }
-  EXPECT_EQ(atan2Exact(0.0, 0.0), 0.0);
-  EXPECT_NEAR(atan2Exact(0.0, -1.0), kPi, 1e-15);
-  EXPECT_NEAR(atan2Exact(1.0, 0.0), kPi / 2, 1e-15);
-  EXPECT_NEAR(atan2Exact(-1.0, 0.0), -kPi / 2, 1e-15);
+  EXPECT_EQ(exact::atan2(0.0, 0.0), 0.0);
+  EXPECT_NEAR(exact::atan2(0.0, -1.0), kPi, 1e-15);
+  EXPECT_NEAR(exact::atan2(1.0, 0.0), kPi / 2, 1e-15);
+  EXPECT_NEAR(exact::atan2(-1.0, 0.0), -kPi / 2, 1e-15);
 }
 
 TEST(environmentMapping, CubeTexelDirectionsInvertTheFaceTable) {

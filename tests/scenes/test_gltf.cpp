@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.h"
 #include "tessera/scenes/image_io.h"
 #include "tessera/scenes/scene.h"
 
@@ -131,27 +132,7 @@ struct Bin {
 };
 
 /// A fresh directory, removed afterwards.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "tessera_gltf_XXXXXX").string();
-    if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = path / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  std::string write(const std::string& name, const std::vector<uint8_t>& bytes) const {
-    return write(name, std::string(bytes.begin(), bytes.end()));
-  }
-};
+using tessera::test::TempDir;
 
 std::vector<uint8_t> readFile(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

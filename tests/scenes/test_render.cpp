@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.h"
 #include "tessera/raster/target.h"
 #include "tessera/scenes/render.h"
 #include "tessera/scenes/scene.h"
@@ -67,19 +68,7 @@ std::string base64(const std::vector<uint8_t>& d) {
   return s;
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "tessera_render_XXXXXX").string();
-    if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
+using tessera::test::TempDir;
 /// Builds a glTF 2.0 file in memory: one buffer (a data: URI), accessors of floats and u32
 /// indices, meshes, nodes, cameras, materials, images written as PNG files beside it.
 struct Gltf {

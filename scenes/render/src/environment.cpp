@@ -13,23 +13,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// atan(t) for t >= 0 (t finite): for t > 1, pi/2 - atan(1/t); the argument halved twice with
-/// atan(t) = 2 atan(t / (1 + sqrt(1 + t^2))), so |t| <= tan(pi/16) < 0.2, then 24 terms of the
-/// Taylor series (below 1e-17). Basic IEEE operations only.
-double atanNonNegative(double t) {
-  const bool inverted = t > 1.0;
-  if (inverted) t = 1.0 / t;
-  for (int k = 0; k < 2; ++k) t = t / (1.0 + __builtin_sqrt(1.0 + t * t));
-  const double t2 = t * t;
-  double sum = 0.0, term = t;
-  for (int n = 0; n < 24; ++n) {
-    sum += (n % 2 ? -term : term) / double(2 * n + 1);
-    term *= t2;
-  }
-  const double a = 4.0 * sum;
-  return inverted ? 0.5 * kPi - a : a;
-}
-
 double floorD(double x) { return __builtin_floor(x); }
 
 /// Bilinear lookup of level 0 of a lat-long texture at (u, v): u wraps around, v clamps to the
@@ -54,18 +37,10 @@ const char* const kFaceNames[6] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
 
 }  // namespace
 
-double atan2Exact(double y, double x) {
-  const double ax = x < 0 ? -x : x, ay = y < 0 ? -y : y;
-  if (ax == 0.0 && ay == 0.0) return 0.0;
-  double a = ay <= ax ? atanNonNegative(ay / ax) : 0.5 * kPi - atanNonNegative(ax / ay);
-  if (x < 0) a = kPi - a;
-  return y < 0 ? -a : a;
-}
-
 glm::dvec2 latLongUv(glm::dvec3 d) {
   const double horizontal = __builtin_sqrt(d.x * d.x + d.z * d.z);
-  const double u = 0.5 + atan2Exact(d.z, d.x) / (2.0 * kPi);
-  const double v = atan2Exact(horizontal, d.y) / kPi;  // acos(y / |d|), accurate at the poles too
+  const double u = 0.5 + exact::atan2(d.z, d.x) / (2.0 * kPi);
+  const double v = exact::atan2(horizontal, d.y) / kPi;  // acos(y / |d|), accurate at the poles too
   return {u, v};
 }
 

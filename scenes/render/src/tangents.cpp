@@ -15,6 +15,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "tessera/shading/exactmath.h"
+
 namespace tessera::scene {
 namespace {
 
@@ -33,28 +35,14 @@ vec3 projectOnPlane(vec3 v, vec3 n) {
   return vNotZero(r) ? normalize3(r) : r;
 }
 
-/// acos(x) for x in [-1, 1], from basic IEEE operations only: acos(x) = 2 atan(sqrt((1-x)/(1+x))),
-/// atan halved twice with atan(t) = 2 atan(t / (1 + sqrt(1 + t^2))) and then its Taylor series
-/// (|t| <= tan(pi/16) < 0.2, so 24 terms reach below 1e-17). Double precision, then rounded to
-/// float as the reference rounds libm's acos.
+/// acos(x) for x in [-1, 1], from basic IEEE operations only: acos(x) = 2 atan(sqrt((1-x)/(1+x)))
+/// with tessera::exact's atan. Double precision, then rounded to float as the reference rounds
+/// libm's acos.
 float acosExact(float xf) {
   const double x = double(xf);
   if (!(x > -1.0)) return float(3.14159265358979323846);  // x = -1 (and NaN: never reached)
   if (x >= 1.0) return 0.0f;
-  double t = __builtin_sqrt((1.0 - x) / (1.0 + x));
-  // atan(t) for t >= 0. For t > 1 use atan(t) = pi/2 - atan(1/t).
-  const bool inverted = t > 1.0;
-  if (inverted) t = 1.0 / t;
-  for (int k = 0; k < 2; ++k) t = t / (1.0 + __builtin_sqrt(1.0 + t * t));
-  const double t2 = t * t;
-  double sum = 0.0, term = t;
-  for (int n = 0; n < 24; ++n) {
-    sum += (n % 2 ? -term : term) / double(2 * n + 1);
-    term *= t2;
-  }
-  double a = 4.0 * sum;
-  if (inverted) a = 1.57079632679489661923 - a;
-  return float(2.0 * a);
+  return float(2.0 * exact::atan(__builtin_sqrt((1.0 - x) / (1.0 + x))));
 }
 
 // --- Welding

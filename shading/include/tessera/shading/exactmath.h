@@ -19,5 +19,9 @@ double pow(double x, double y);
 double sin(double x);
 double cos(double x);
 double tan(double x);
+/// atan(x) in double, absolute error below 1e-16 (finite x).
+double atan(double x);
+/// atan2(y, x) in (-pi, pi], error below 1e-15; atan2(0, 0) = 0.
+double atan2(double y, double x);
 
 }  // namespace tessera::exact

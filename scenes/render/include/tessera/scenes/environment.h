@@ -44,8 +44,6 @@ namespace tessera::scene {
 glm::dvec2 latLongUv(glm::dvec3 dir);
 /// The unit direction of lat-long image coordinates (u, v).
 glm::dvec3 latLongDirection(glm::dvec2 uv);
-/// atan2(y, x) in (-pi, pi] from basic IEEE operations (error below 1e-15).
-double atan2Exact(double y, double x);
 
 /// The direction (not unit: the face's major component is +-1) through the centre of texel (i, j)
 /// of a cube face of `size` texels: the inverse of texture_cube.h's face table.
