@@ -48,7 +48,6 @@ uint64_t resolveTriangleAvx2(const ResolveJob& j) {
   const __m256 z0 = _mm256_set1_ps(j.z0), dz1 = _mm256_set1_ps(j.dz1), dz2 = _mm256_set1_ps(j.dz2);
   const __m256 minD = _mm256_set1_ps(j.minDepth), maxD = _mm256_set1_ps(j.maxDepth);
   const __m256i kv = _mm256_set1_epi32(int32_t(j.k));
-  const bool depthTest = j.depthTest && j.depth;
 
   for (int32_t by = j.y0 & ~7; by <= j.y1; by += 8) {
     for (int32_t bx = j.x0 & ~7; bx <= j.x1; bx += 8) {
@@ -95,7 +94,7 @@ uint64_t resolveTriangleAvx2(const ResolveJob& j) {
         __m256 z = _mm256_add_ps(_mm256_add_ps(z0, _mm256_mul_ps(l1, dz1)), _mm256_mul_ps(l2, dz2));
         z = _mm256_min_ps(_mm256_max_ps(z, minD), maxD);
         __m256 pass = cov;
-        if (depthTest) {
+        if (j.depthTest) {
           float* row = j.depth + int64_t(j.flipY ? j.height - 1 - y : y) * j.depthPitch + bx;
           const __m256i m = _mm256_castps_si256(cov);
           const __m256 stored = inTarget ? _mm256_loadu_ps(row) : _mm256_maskload_ps(row, m);

@@ -222,8 +222,8 @@ glm::vec<4, simd::qfloat> sample2D(const Texture2D& tex, const Sampler& s, simd:
 glm::vec<4, simd::qfloat> sample2DHinted(const Texture2D& tex, const Sampler& s, simd::qfloat u,
                                          simd::qfloat v, simd::qfloat lambda, glm::ivec2 offset,
                                          int levelHint) {
-  // The trilinear kernel starts on the levels the hint names while lambda (a chain of a square
-  // root and a log2) is still being computed: the kernel reads lambda only for its last blend, and
+  // The trilinear kernel starts on the levels the hint names while lambda (products, a log2 and
+  // the clamps) is still being computed: the kernel reads lambda only for its last blend, and
   // the check below comes after the call, where the branch predictor lets the CPU run ahead. The
   // result is kept only when it is exactly the computation sample2D would do (levels floor(d) and
   // floor(d) + 1 mixed by d - floor(d), as chooseLevels picks them); otherwise sample2D runs.

@@ -31,8 +31,8 @@ struct ResolveJob {
   int64_t depthPitch;  // floats
   int32_t width, height;
   bool flipY;
-  bool depthTest, depthWrite;
-  int compareOp;  // CompareOp
+  bool depthTest, depthWrite;  // depthTest: enabled and a depth buffer is bound
+  int compareOp;               // CompareOp
   // The tile's winner buffer (kTileSize x kTileSize, origin (ox, oy)) and this triangle's index.
   uint32_t* winner;
   int32_t ox, oy;

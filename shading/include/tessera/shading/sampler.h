@@ -123,25 +123,6 @@ glm::vec<4, simd::qfloat> sample2DHinted(const Texture2D& tex, const Sampler& s,
                                          simd::qfloat v, simd::qfloat lambda, glm::ivec2 offset,
                                          int levelHint);
 
-/// floor(log2(rho)) + floor(bias) of lane 0 from the exponent of rho^2 (or of rho with maxAbs):
-/// integer operations only, a guess of the level that lambda will select.
-template <class T>
-inline int levelHint(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy, float width, float height,
-                     float bias) {
-  const T dudx = dsdx * T(width), dvdx = dtdx * T(height);
-  const T dudy = dsdy * T(width), dvdy = dtdy * T(height);
-  int e;
-  if (s.lodApproximation == LodApproximation::exact) {
-    const float m = max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy)[0];
-    e = (int((std::bit_cast<uint32_t>(m) >> 23) & 0xffu) - 127) >> 1;  // floor(E / 2)
-  } else {
-    const float m = max(max(abs(dudx), abs(dvdx)), max(abs(dudy), abs(dvdy)))[0];
-    e = int((std::bit_cast<uint32_t>(m) >> 23) & 0xffu) - 127;
-  }
-  const float b = s.mipLodBias + bias;
-  return e + (b >= 0.0f ? int(b) : -int(-b) - 1);  // |b| <= 16 after clamping; a guess anyway
-}
-
 /// One lane of textureGather: the component `comp` of the four texels of level 0's linear 2 x 2
 /// footprint at (s, t), in the order (i0, j1), (i1, j1), (i1, j0), (i0, j0), each texel moved by
 /// `offset`; or, with `offsets` (textureGatherOffsets), texel k is (i0, j0) + offsets[k].
@@ -212,16 +193,29 @@ inline T lodHalfLog2Lanes(T x) {
   }
 }
 
+/// The isotropic scale factor from the derivatives of (s, t) in normalized coordinates, in the
+/// form lambda_base is taken from: rho^2 for LodApproximation::exact (log2(max(sqrt(a), sqrt(b)))
+/// = log2(max(a, b)) / 2, no square root), rho itself for maxAbs.
+template <class T>
+inline T scaleFactorForLod(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy, float width,
+                           float height) {
+  T dudx = dsdx * T(width), dvdx = dtdx * T(height);
+  T dudy = dsdy * T(width), dvdy = dtdy * T(height);
+  if (s.lodApproximation == LodApproximation::exact)
+    return max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy);
+  return max(max(abs(dudx), abs(dvdx)), max(abs(dudy), abs(dvdy)));
+}
+
+/// lambda_base = log2(rho) from scaleFactorForLod's value.
+template <class T>
+inline T lambdaBaseFromScale(const Sampler& s, T scale) {
+  return s.lodApproximation == LodApproximation::exact ? lodHalfLog2Lanes(scale) : log2(scale);
+}
+
 /// lambda_base from the derivatives of (s, t) in normalized coordinates (isotropic).
 template <class T>
 inline T lambdaBase(const Sampler& s, T dsdx, T dtdx, T dsdy, T dtdy, float width, float height) {
-  T dudx = dsdx * T(width), dvdx = dtdx * T(height);
-  T dudy = dsdy * T(width), dvdy = dtdy * T(height);
-  if (s.lodApproximation == LodApproximation::exact) {
-    // log2(max(sqrt(a), sqrt(b))) = log2(max(a, b)) / 2: no square root.
-    return lodHalfLog2Lanes(max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy));
-  }
-  return log2(max(max(abs(dudx), abs(dvdx)), max(abs(dudy), abs(dvdy))));
+  return lambdaBaseFromScale(s, scaleFactorForLod(s, dsdx, dtdx, dsdy, dtdy, width, height));
 }
 
 /// The anisotropic footprint of one lookup (Vulkan's "Scale Factor Operation" and its example
@@ -281,6 +275,18 @@ inline T biasAndClamp(const Sampler& s, T lambdaBase, float shaderBias) {
   // becomes minLod.
   l = max(l, T(s.minLod));
   return min(l, T(s.maxLod));
+}
+
+/// A guess of floor(lambda) for lane 0: floor(log2(rho)) from the exponent bits of
+/// scaleFactorForLod's value (halved for rho^2), plus floor of the clamped bias. Integer
+/// operations only, so it is ready long before lambda; sample2DHinted checks it.
+template <class T>
+inline int levelHint(const Sampler& s, T scale, float shaderBias) {
+  const int e = int((std::bit_cast<uint32_t>(scale[0]) >> 23) & 0xffu) - 127;
+  const float b = clampedBias<float>(s, shaderBias);
+  int fb = int(b);
+  if (float(fb) > b) --fb;  // floor
+  return (s.lodApproximation == LodApproximation::exact ? e >> 1 : e) + fb;
 }
 
 /// textureQueryLod's pair from lambda_base, for every texture type (GLSL's textureQueryLod and
@@ -355,13 +361,12 @@ inline glm::vec<4, T> sampleWithDerivatives(const Texture2D& tex, const Sampler&
                                             T dtdy, float bias, glm::ivec2 offset) {
   if (effectiveMaxAnisotropy(s.maxAnisotropy) > 1.0f) [[unlikely]]
     return sampleAnisotropic(tex, s, uv, dsdx, dtdx, dsdy, dtdy, bias, offset);
-  const T lambda = biasAndClamp(
-      s, lambdaBase(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()), float(tex.height())), bias);
+  const T scale =
+      scaleFactorForLod(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()), float(tex.height()));
+  const T lambda = biasAndClamp(s, lambdaBaseFromScale(s, scale), bias);
   if constexpr (std::is_same_v<T, simd::qfloat>) {
     if (s.lodDerivatives == LodDerivatives::perQuad)
-      return sample2DHinted(
-          tex, s, uv.x, uv.y, lambda, offset,
-          levelHint(s, dsdx, dtdx, dsdy, dtdy, float(tex.width()), float(tex.height()), bias));
+      return sample2DHinted(tex, s, uv.x, uv.y, lambda, offset, levelHint(s, scale, bias));
   }
   return sample2D(tex, s, uv.x, uv.y, lambda, offset);
 }
