@@ -71,8 +71,14 @@ configure_package_config_file(cmake/tesseraConfig.cmake.in
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(EXPORT tesseraTargets NAMESPACE tessera:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
+if(TARGET tessera_glref)
+  # The glref component (cmake/tesseraConfig.cmake.in): installed beside, loaded only on request.
+  install(EXPORT tesseraGlrefTargets NAMESPACE tessera::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
+endif()
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersion.cmake
+  ${CMAKE_CURRENT_SOURCE_DIR}/cmake/tesseraEGL.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
 
 if(TESSERA_BUILD_TESTS)

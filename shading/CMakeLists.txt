@@ -7,6 +7,8 @@ add_library(tessera_shading STATIC
   src/sampler.cpp
   src/sampler_avx2.cpp
   src/texture.cpp
+  src/texture3d.cpp
+  src/texture_cube.cpp
 )
 add_library(tessera::shading ALIAS tessera_shading)
 target_include_directories(tessera_shading PUBLIC
@@ -19,4 +21,3 @@ install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # The AVX2 kernels: compiled for AVX2 (no FMA: contraction stays off), called only on CPUs that
 # have it. They give the same bits as the SSE2 and scalar paths.
 set_source_files_properties(src/sampler_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-include(${CMAKE_CURRENT_SOURCE_DIR}/extra_sources.cmake OPTIONAL)

@@ -1,6 +1,8 @@
 #include "tessera/raster/pipeline.h"
 
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -99,9 +101,34 @@ DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride) 
   return plan;
 }
 
-DrawScratch& drawScratch() {
-  thread_local DrawScratch scratch;
-  return scratch;
+namespace {
+struct ScratchPool {
+  std::mutex m;
+  std::vector<std::unique_ptr<DrawScratch>> free;
+};
+ScratchPool& scratchPool() {
+  static ScratchPool pool;
+  return pool;
+}
+}  // namespace
+
+ScratchLease::ScratchLease() {
+  ScratchPool& p = scratchPool();
+  {
+    std::lock_guard<std::mutex> lock(p.m);
+    if (!p.free.empty()) {
+      scratch_ = p.free.back().release();
+      p.free.pop_back();
+      return;
+    }
+  }
+  scratch_ = new DrawScratch;
+}
+
+ScratchLease::~ScratchLease() {
+  ScratchPool& p = scratchPool();
+  std::lock_guard<std::mutex> lock(p.m);
+  p.free.emplace_back(scratch_);
 }
 
 void assembleAndBin(const DrawPlan& plan, DrawScratch& scratch) {

@@ -13,11 +13,12 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
-#include <memory>
 #else
+#include <algorithm>
 #include <condition_variable>
 #include <vector>
 #endif
+#include <memory>
 
 namespace tessera {
 namespace {
@@ -55,37 +56,40 @@ struct ErrorSlot {
 
 #ifdef TESSERA_SCHEDULER_TBB
 
-struct Arena {
-  int threads = 0;
-  std::unique_ptr<tbb::task_arena> arena;
-};
-
 void runParallel(size_t count, const std::function<void(size_t)>& body, int threads) {
+  // One arena per thread count; a draw in flight keeps its arena alive when another thread
+  // count is set meanwhile.
   static std::mutex arenaMutex;
-  static Arena cached;
-  tbb::task_arena* arena;
+  static std::shared_ptr<tbb::task_arena> cached;
+  std::shared_ptr<tbb::task_arena> arena;
   {
     std::lock_guard<std::mutex> lock(arenaMutex);
-    if (cached.threads != threads) {
-      cached.arena = std::make_unique<tbb::task_arena>(threads);
-      cached.threads = threads;
-    }
-    arena = cached.arena.get();
+    if (!cached || cached->max_concurrency() != threads)
+      cached = std::make_shared<tbb::task_arena>(threads);
+    arena = cached;
   }
   ErrorSlot errors;
   arena->execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                        pinFloatingPoint();
-                        for (size_t i = r.begin(); i != r.end(); ++i) errors.run(body, i);
-                      });
+    // Isolation: while this thread waits for the loop's other items, it runs only tasks of this
+    // loop, never an item of another draw in flight (a nested draw's, say, or another cube
+    // face's), so that no draw is suspended in the middle of a task by work of another.
+    tbb::this_task_arena::isolate([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1),
+                        [&](const tbb::blocked_range<size_t>& r) {
+                          pinFloatingPoint();
+                          for (size_t i = r.begin(); i != r.end(); ++i) errors.run(body, i);
+                        });
+    });
   });
   if (errors.first) std::rethrow_exception(errors.first);
 }
 
 #else
 
-// A fixed pool of std::threads; work items are claimed with an atomic counter.
+// A fixed pool of std::threads serving any number of loops at once. A loop is a Job on the
+// caller's stack; the caller claims and runs items of its own job until none is left, then waits
+// for the items that workers are still running. Nesting cannot deadlock: every claimed item is run
+// to completion by the thread that claimed it, and a caller never waits for an unclaimed item.
 class Pool {
  public:
   explicit Pool(int threads) {
@@ -96,73 +100,90 @@ class Pool {
       std::lock_guard<std::mutex> lock(m_);
       stop_ = true;
     }
-    cv_.notify_all();
+    work_.notify_all();
     for (auto& t : workers_) t.join();
   }
   int size() const { return int(workers_.size()) + 1; }
 
   void run(size_t count, const std::function<void(size_t)>& body) {
-    ErrorSlot errors;
+    Job job{&body, count};
     {
       std::lock_guard<std::mutex> lock(m_);
-      body_ = &body;
-      errors_ = &errors;
-      count_ = count;
-      next_.store(0);
-      active_ = int(workers_.size());
-      ++generation_;
+      open_.push_back(&job);
     }
-    cv_.notify_all();
-    pinFloatingPoint();
-    work();
+    work_.notify_all();
+    for (;;) {
+      size_t i;
+      {
+        std::lock_guard<std::mutex> lock(m_);
+        if (job.next == count) break;
+        i = claim(job);
+      }
+      pinFloatingPoint();
+      job.errors.run(body, i);
+      finish(job);
+    }
     std::unique_lock<std::mutex> lock(m_);
-    done_.wait(lock, [this] { return active_ == 0; });
-    body_ = nullptr;
-    if (errors.first) std::rethrow_exception(errors.first);
+    done_.wait(lock, [&] { return job.finished == job.count; });
+    if (job.errors.first) std::rethrow_exception(job.errors.first);
   }
 
  private:
-  void work() {
-    for (size_t i; (i = next_.fetch_add(1)) < count_;) errors_->run(*body_, i);
+  struct Job {
+    const std::function<void(size_t)>* body;
+    size_t count;
+    size_t next = 0;      // items claimed (guarded by m_)
+    size_t finished = 0;  // items run (guarded by m_)
+    ErrorSlot errors;
+  };
+
+  // Takes the job's next item; a job whose last item is taken leaves the open list. Holds m_.
+  size_t claim(Job& job) {
+    const size_t i = job.next++;
+    if (job.next == job.count) open_.erase(std::find(open_.begin(), open_.end(), &job));
+    return i;
+  }
+  void finish(Job& job) {
+    bool last;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      last = ++job.finished == job.count;
+    }
+    // After the unlock the job may be gone (its caller returned); only pool members are used.
+    if (last) done_.notify_all();
   }
   void loop() {
-    uint64_t seen = 0;
     for (;;) {
+      Job* job;
+      size_t i;
       {
         std::unique_lock<std::mutex> lock(m_);
-        cv_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        work_.wait(lock, [&] { return stop_ || !open_.empty(); });
         if (stop_) return;
-        seen = generation_;
+        job = open_.front();
+        i = claim(*job);
       }
       pinFloatingPoint();
-      work();
-      {
-        std::lock_guard<std::mutex> lock(m_);
-        --active_;
-      }
-      done_.notify_one();
+      job->errors.run(*job->body, i);
+      finish(*job);
     }
   }
 
   std::vector<std::thread> workers_;
   std::mutex m_;
-  std::condition_variable cv_, done_;
+  std::condition_variable work_, done_;
   bool stop_ = false;
-  uint64_t generation_ = 0;
-  int active_ = 0;
-  const std::function<void(size_t)>* body_ = nullptr;
-  ErrorSlot* errors_ = nullptr;
-  size_t count_ = 0;
-  std::atomic<size_t> next_{0};
+  std::vector<Job*> open_;  // jobs with unclaimed items, oldest first
 };
 
 void runParallel(size_t count, const std::function<void(size_t)>& body, int threads) {
   static std::mutex poolMutex;
-  static std::unique_ptr<Pool> pool;
-  std::lock_guard<std::mutex> lock(poolMutex);  // one parallel phase at a time
-  if (!pool || pool->size() != threads) {
-    pool.reset();
-    pool = std::make_unique<Pool>(threads);
+  static std::shared_ptr<Pool> cached;
+  std::shared_ptr<Pool> pool;
+  {
+    std::lock_guard<std::mutex> lock(poolMutex);
+    if (!cached || cached->size() != threads) cached = std::make_shared<Pool>(threads);
+    pool = cached;
   }
   pool->run(count, body);
 }
@@ -196,7 +217,15 @@ void parallelFor(size_t count, const std::function<void(size_t)>& body) {
     if (errors.first) std::rethrow_exception(errors.first);
     return;
   }
-  runParallel(count, body, threads);
+  // The caller's thread runs items too: its floating-point state is put back afterwards.
+  const unsigned saved = _mm_getcsr();
+  try {
+    runParallel(count, body, threads);
+  } catch (...) {
+    _mm_setcsr(saved);
+    throw;
+  }
+  _mm_setcsr(saved);
 }
 
 void setSimdEnabled(bool enabled) { gSimd.store(enabled); }

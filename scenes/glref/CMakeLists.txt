@@ -2,19 +2,15 @@
 # surfaceless platform, no display. Only libEGL is linked: every GL entry point is resolved with
 # eglGetProcAddress, so there is no libGL/libOpenGL dependency. GL types and enums come from
 # <GL/glcorearb.h> (Debian: libgl-dev), EGL's from libegl-dev.
-find_package(OpenGL COMPONENTS EGL)
-if(TARGET OpenGL::EGL)
-  set(_tessera_egl OpenGL::EGL)
-else()
-  find_package(PkgConfig)
-  if(PkgConfig_FOUND)
-    pkg_check_modules(EGL IMPORTED_TARGET egl)
-  endif()
-  if(NOT TARGET PkgConfig::EGL)
-    message(FATAL_ERROR "tessera_glref needs EGL (Debian: libegl-dev, libgl-dev); "
-      "or configure with -DTESSERA_GLREF=OFF")
-  endif()
-  set(_tessera_egl PkgConfig::EGL)
+#
+# Installed as the optional package component `glref` (its own export set): a program that only
+# renders, find_package(tessera), needs no OpenGL at all; find_package(tessera COMPONENTS glref)
+# adds tessera::glref and tessera::glscene.
+include(${PROJECT_SOURCE_DIR}/cmake/tesseraEGL.cmake)
+if(NOT tessera_EGL_FOUND)
+  list(JOIN tessera_EGL_MISSING ", " _missing)
+  message(FATAL_ERROR "tessera_glref needs ${_missing}; install them, or configure with "
+    "-DTESSERA_GLREF=OFF")
 endif()
 
 add_library(tessera_glref STATIC
@@ -25,9 +21,9 @@ target_include_directories(tessera_glref PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # EGL is public: the header includes <GL/glcorearb.h>, and a static library's users link libEGL.
-target_link_libraries(tessera_glref PUBLIC ${_tessera_egl} tessera_flags)
+target_link_libraries(tessera_glref PUBLIC tessera_deps::EGL tessera_flags)
 set_target_properties(tessera_glref PROPERTIES EXPORT_NAME glref OUTPUT_NAME tessera_glref)
-install(TARGETS tessera_glref EXPORT tesseraTargets)
+install(TARGETS tessera_glref EXPORT tesseraGlrefTargets)
 install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # The same glTF scenes and debug views drawn with GLSL on the reference (for comparisons and the
@@ -36,4 +32,4 @@ add_library(tessera_glscene STATIC src/scene_gl.cpp)
 add_library(tessera::glscene ALIAS tessera_glscene)
 target_link_libraries(tessera_glscene PUBLIC tessera_glref tessera_render tessera_flags)
 set_target_properties(tessera_glscene PROPERTIES EXPORT_NAME glscene OUTPUT_NAME tessera_glscene)
-install(TARGETS tessera_glscene EXPORT tesseraTargets)
+install(TARGETS tessera_glscene EXPORT tesseraGlrefTargets)

@@ -82,8 +82,10 @@ struct DrawPlan {
 
 DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride);
 
-/// Memory a draw needs between its stages. Kept per thread and reused by the next draw, so that
-/// a frame of many draws does not allocate (and page-fault) its buffers again each time.
+/// Memory a draw needs between its stages. Taken from a pool for the length of one draw and then
+/// handed to the next, so that a frame of many draws does not allocate (and page-fault) its
+/// buffers again each time, and draws in flight at once (from several threads, or nested in
+/// another draw's parallel task) never share one.
 struct DrawScratch {
   VertexStageOutput vertices;
   std::vector<uint8_t> referenced;
@@ -92,7 +94,18 @@ struct DrawScratch {
   size_t chunkCount = 0;  // chunks in use by the current draw
   std::vector<DrawStats> tileStats;
 };
-DrawScratch& drawScratch();
+/// A DrawScratch of the pool's, owned until destruction.
+class ScratchLease {
+ public:
+  ScratchLease();
+  ~ScratchLease();
+  ScratchLease(const ScratchLease&) = delete;
+  ScratchLease& operator=(const ScratchLease&) = delete;
+  DrawScratch& operator*() const { return *scratch_; }
+
+ private:
+  DrawScratch* scratch_;
+};
 
 /// Primitive assembly, setup and binning of all triangles, in parallel chunks
 /// (scratch.chunks[0 .. scratch.chunkCount)).
@@ -302,7 +315,8 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
   using VF = std::invoke_result_t<const VS&, uint32_t, glm::vec4&>;
   const uint32_t count = call.indexType == IndexType::none ? call.vertexCount : call.indexCount;
   detail::DrawPlan plan = detail::planDraw(call, fb, uint32_t(sizeof(VF) / sizeof(float)));
-  detail::DrawScratch& scratch = detail::drawScratch();
+  const detail::ScratchLease lease;
+  detail::DrawScratch& scratch = *lease;
   VertexStageOutput& vertices = scratch.vertices;
   vertices.primitiveId.clear();
   assembleTriangles(call.state.topology, call.state.raster.provokingVertex, call.indexType,

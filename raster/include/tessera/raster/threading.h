@@ -6,8 +6,9 @@
 // default) and a plain std::thread pool (TESSERA_SCHEDULER=std), which exists for ThreadSanitizer
 // builds, since Debian's TBB is not instrumented and reports false races.
 //
-// Each worker runs with the floating-point environment pinned (round to nearest, no flush-to-zero,
-// no denormals-are-zero), whatever the calling thread set.
+// Each item runs with the floating-point environment pinned (round to nearest, no flush-to-zero,
+// no denormals-are-zero), whatever the calling thread set; the caller's own setting is restored
+// when parallelFor returns.
 #pragma once
 
 #include <cstddef>
@@ -24,8 +25,9 @@ int threadCount();
 const char* schedulerName();
 
 /// Calls body(i) once for every i in [0, count), in parallel on threadCount() threads. Returns when
-/// all calls have finished. The first exception thrown by a body is rethrown here. A body must not
-/// call parallelFor itself (the std::thread scheduler would wait for itself).
+/// all calls have finished. The first exception thrown by a body is rethrown here. Re-entrant: a
+/// body may call parallelFor (and so draw) itself, and several threads may call it at once. The
+/// calling thread's floating-point control state (MXCSR) is the same on return as on entry.
 void parallelFor(size_t count, const std::function<void(size_t)>& body);
 
 /// Selects the SIMD lane types (true, the default) or the scalar reference lanes (false) for the

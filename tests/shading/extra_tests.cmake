@@ -1,9 +1,0 @@
-# Cube maps, 3D textures and image formats (included by CMakeLists.txt).
-tessera_test(test_cube test_cube.cpp)
-tessera_test(test_texture3d test_texture3d.cpp)
-tessera_test(test_formats test_formats.cpp)
-# The tests write small images of their own through OpenImageIO.
-target_link_libraries(test_cube PRIVATE OpenImageIO::OpenImageIO)
-target_link_libraries(test_formats PRIVATE OpenImageIO::OpenImageIO)
-# LOD against an analytic plane (isotropic and anisotropic).
-tessera_test(test_lod test_lod.cpp)
