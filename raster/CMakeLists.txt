@@ -4,6 +4,7 @@ add_library(tessera_raster STATIC
   src/bin.cpp
   src/clip.cpp
   src/pipeline.cpp
+  src/projection.cpp
   src/resolve_avx2.cpp
   src/setup.cpp
   src/target.cpp

@@ -4,14 +4,25 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-# tessera_test(NAME src...): one GoogleTest executable, registered with CTest.
+# tessera_test(NAME src... [QUICK filter]): one GoogleTest executable, registered with CTest.
+# Tests matching the QUICK filter (hostile inputs that must fail fast, say) get a 60 s timeout
+# instead of 600 s: a hang is caught by CTest, never by a clock inside the test.
 function(tessera_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "QUICK" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE tessera_raster tessera_shading GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TESSERA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(arg_QUICK)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_QUICK}"
+      PROPERTIES TIMEOUT 60)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_QUICK}"
+      PROPERTIES TIMEOUT 600)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 foreach(dir raster shading scenes glref glref_compare bench install)

@@ -95,6 +95,7 @@ struct RecordFS {
   std::vector<uint8_t>* cells;
   int w;
   static constexpr bool sideEffects = true;  // it records every invocation
+  static constexpr bool readsHelperInvocation = true;
   template <class T>
   void operator()(const Color<T>&, Fragment<T>& f) const {
     for (int lane = 0; lane < 4; ++lane) {

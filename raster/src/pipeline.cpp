@@ -43,11 +43,18 @@ DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride) 
   b.x1 = std::min(w - 1, int32_t(std::ceil(vp.x + vp.width - 0.5f)) - 1);
   b.y1 = std::min(h - 1, int32_t(std::ceil(vp.y + vp.height - 0.5f)) - 1);
   if (st.scissor) {
+    // As glScissor and vkCmdSetScissor, a negative extent is an error; the offset may be any
+    // int32 (GL allows negative ones), so the far edge is computed in 64 bits.
     const Rect& sc = *st.scissor;
+    if (sc.width < 0 || sc.height < 0) {
+      throw std::invalid_argument("draw: scissor " + std::to_string(sc.width) + "x" +
+                                  std::to_string(sc.height) + " has a negative extent");
+    }
     b.x0 = std::max(b.x0, sc.x);
     b.y0 = std::max(b.y0, sc.y);
-    b.x1 = std::min(b.x1, sc.x + sc.width - 1);
-    b.y1 = std::min(b.y1, sc.y + sc.height - 1);
+    // (-1 at the least: below every x0, and still an int32 when the edge is under INT32_MIN.)
+    b.x1 = int32_t(std::max<int64_t>(-1, std::min<int64_t>(b.x1, int64_t(sc.x) + sc.width - 1)));
+    b.y1 = int32_t(std::max<int64_t>(-1, std::min<int64_t>(b.y1, int64_t(sc.y) + sc.height - 1)));
   }
   plan.bounds = b;
 

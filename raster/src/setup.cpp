@@ -43,6 +43,12 @@ EdgeFunction makeEdge(int32_t ax, int32_t ay, int32_t bx, int32_t by, int s) {
 bool setupTriangle(const SetupParams& p, const WindowVertex v[3], TriangleSetup& t) {
   const int s = p.subPixelBits;
   const float scale = float(1 << s);
+  // The fixed-point range (clip.h, GuardBand): clipping keeps vertices inside it; a vertex beyond
+  // it (or NaN) could not be converted to fixed point with a defined result, so the triangle is
+  // not drawn.
+  const float limit = float(1 << (23 - s));
+  for (int k = 0; k < 3; ++k)
+    if (!(std::fabs(v[k].x) <= limit && std::fabs(v[k].y) <= limit)) return false;
   int32_t X[3], Y[3];
   for (int k = 0; k < 3; ++k) {
     // Round half to even (the pinned MXCSR rounding mode), as llvmpipe's subpixel_snap.

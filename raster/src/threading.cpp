@@ -205,27 +205,21 @@ const char* schedulerName() {
 #endif
 }
 
+PinnedFloatingPoint::PinnedFloatingPoint() : saved_(_mm_getcsr()) { pinFloatingPoint(); }
+PinnedFloatingPoint::~PinnedFloatingPoint() { _mm_setcsr(saved_); }
+
 void parallelFor(size_t count, const std::function<void(size_t)>& body) {
   if (count == 0) return;
+  // The caller's thread runs items too: its floating-point state is put back afterwards.
+  const PinnedFloatingPoint pinned;
   int threads = threadCount();
   if (threads == 1 || count == 1) {
-    unsigned saved = _mm_getcsr();
-    pinFloatingPoint();
     ErrorSlot errors;
     for (size_t i = 0; i < count; ++i) errors.run(body, i);
-    _mm_setcsr(saved);
     if (errors.first) std::rethrow_exception(errors.first);
     return;
   }
-  // The caller's thread runs items too: its floating-point state is put back afterwards.
-  const unsigned saved = _mm_getcsr();
-  try {
-    runParallel(count, body, threads);
-  } catch (...) {
-    _mm_setcsr(saved);
-    throw;
-  }
-  _mm_setcsr(saved);
+  runParallel(count, body, threads);
 }
 
 void setSimdEnabled(bool enabled) { gSimd.store(enabled); }

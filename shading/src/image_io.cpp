@@ -41,26 +41,7 @@ Texture2D Texture2D::load(const std::string& path, bool srgb, bool mipmaps) {
     throw std::runtime_error(path + ": cannot decode image (" + in->geterror() + ")");
   }
   in->close();
-  // Grey + alpha files are luminance-alpha, not RG: expand to RGBA.
-  if (channels == 2 || (channels == 1 && bytes == 1 && srgb)) {
-    std::vector<uint8_t> rgba(size_t(spec.width) * size_t(spec.height) * 4 * size_t(bytes));
-    const size_t n = size_t(spec.width) * size_t(spec.height);
-    for (size_t i = 0; i < n; ++i) {
-      for (int c = 0; c < 4; ++c) {
-        size_t from = (c < 3 ? 0 : 1);
-        const uint8_t* src =
-            pixels.data() + (i * size_t(channels) + (channels == 2 ? from : 0)) * size_t(bytes);
-        uint8_t* dst = rgba.data() + (i * 4 + size_t(c)) * size_t(bytes);
-        if (c == 3 && channels == 1) {
-          for (int b = 0; b < bytes; ++b) dst[b] = 0xff;
-        } else {
-          std::copy(src, src + bytes, dst);
-        }
-      }
-    }
-    return fromPixels(spec.width, spec.height, 4, bytes, rgba.data(), srgb, mipmaps);
-  }
-  return fromPixels(spec.width, spec.height, channels, bytes, pixels.data(), srgb, mipmaps);
+  return fromImage(spec.width, spec.height, channels, bytes, pixels.data(), srgb, mipmaps);
 }
 
 }  // namespace tessera

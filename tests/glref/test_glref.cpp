@@ -3,6 +3,8 @@
 // no OpenGL context can be had through EGL (no Mesa, no EGL vendor library).
 #include <gtest/gtest.h>
 
+#include "glref/gl_or_skip.h"
+
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -28,7 +30,7 @@ namespace {
 #define TESSERA_GLREF_CONTEXT(ctx)   \
   std::string why_;                  \
   auto ctx = Context::create(&why_); \
-  if (!ctx) GTEST_SKIP() << "no OpenGL context through EGL: " << why_;
+  if (!ctx) TESSERA_NO_GL_REFERENCE(why_);
 
 const char* kPositionVS = R"(#version 330 core
 layout(location = 0) in vec2 position;

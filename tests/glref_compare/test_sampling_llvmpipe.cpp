@@ -14,6 +14,8 @@
 // what the tolerances allow for. The statistics are printed for ctest -V.
 #include <gtest/gtest.h>
 
+#include "glref/gl_or_skip.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -164,7 +166,7 @@ class glref_compare : public ::testing::Test {
   void SetUp() override {
     std::string why;
     gl_ = glref::Context::create(&why);
-    if (!gl_) GTEST_SKIP() << "no OpenGL context through EGL: " << why;
+    if (!gl_) TESSERA_NO_GL_REFERENCE(why);
     if (gl_->majorVersion() * 10 + gl_->minorVersion() < 40)
       GTEST_SKIP() << "textureQueryLod needs GL 4.0; context is " << gl_->version();
     std::cout << "reference: " << gl_->renderer() << ", " << gl_->version() << "\n";

@@ -6,5 +6,6 @@ add_test(NAME install_consumer
     -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
     -DGENERATOR=${CMAKE_GENERATOR}
+    -DWITH_GLREF=$<IF:$<TARGET_EXISTS:tessera_glref>,ON,OFF>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)

@@ -1,14 +1,31 @@
-# Driven by CTest: install, configure the consumer, build it, run it.
+# Driven by CTest: install, then build and run a consumer against the installed package.
+# The package's main targets must not need OpenGL: tesseraTargets.cmake may not mention it, and
+# only a consumer asking for COMPONENTS glref loads the GL reference's targets.
 file(REMOVE_RECURSE ${WORK_DIR})
 function(step)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "step failed (${rc}): ${ARGN}\n${out}\n${err}")
   endif()
+  message(STATUS "${out}")
 endfunction()
 step(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
+file(GLOB_RECURSE targets ${WORK_DIR}/prefix/*/tesseraTargets.cmake)
+if(NOT targets)
+  message(FATAL_ERROR "no tesseraTargets.cmake installed")
+endif()
+file(READ ${targets} text)
+if(text MATCHES "EGL|OpenGL|glref")
+  message(FATAL_ERROR "${targets} refers to OpenGL/EGL: tessera::tessera must not need it")
+endif()
 step(${CMAKE_COMMAND} -S ${CONSUMER_SRC} -B ${WORK_DIR}/build -G ${GENERATOR}
      -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
 step(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 step(${WORK_DIR}/build/consumer)
+if(WITH_GLREF)
+  step(${CMAKE_COMMAND} -S ${CONSUMER_SRC} -B ${WORK_DIR}/build-glref -G ${GENERATOR}
+       -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release -DWITH_GLREF=ON)
+  step(${CMAKE_COMMAND} --build ${WORK_DIR}/build-glref)
+  step(${WORK_DIR}/build-glref/consumer_glref)
+endif()
 message(STATUS "installed tessera builds and runs in a separate project")

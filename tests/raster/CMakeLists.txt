@@ -4,6 +4,7 @@ tessera_test(test_raster
   test_output_merger.cpp
   test_determinism.cpp
   test_state.cpp
+  test_threading.cpp
 )
 # Coverage against Mesa llvmpipe (skips where EGL gives no context).
 if(TARGET tessera_glref)

@@ -195,6 +195,40 @@ TEST(Clipping, HugeTrianglesCoverTheScreenOnce) {
   }
 }
 
+namespace {
+
+// Compares the coverage of triangle v (one triangle, any homogeneous scale per vertex) with the
+// analytic triangle through its projected vertices; pixels within 1/64 px of an edge depend on
+// vertex snapping and are not decided. Returns the number of mismatches; `covered` counts the
+// pixels decided as inside.
+int analyticMismatches(const std::vector<TestVertex>& v, Convention conv, int w, int h,
+                       int& covered) {
+  PipelineState st;
+  st.convention = conv;
+  Counts c = countCoverage(v, nullptr, w, h, st);
+  auto win = [&](glm::vec4 p) {
+    return glm::dvec2((double(p.x) / p.w * 0.5 + 0.5) * w, (double(p.y) / p.w * 0.5 + 0.5) * h);
+  };
+  glm::dvec2 A = win(v[0].position), B = win(v[1].position), F = win(v[2].position);
+  int mismatches = 0;
+  covered = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      glm::dvec2 p(x + 0.5, y + 0.5);
+      double d0 = lineDistance(A, B, p), d1 = lineDistance(B, F, p), d2 = lineDistance(F, A, p);
+      double sgn = lineDistance(A, B, F) > 0 ? 1 : -1;
+      d0 *= sgn, d1 *= sgn, d2 *= sgn;
+      if (std::fabs(d0) < 1.0 / 64 || std::fabs(d1) < 1.0 / 64 || std::fabs(d2) < 1.0 / 64)
+        continue;
+      bool inside = d0 > 0 && d1 > 0 && d2 > 0;
+      covered += inside;
+      if (c.at(x, y) != (inside ? 1.0f : 0.0f)) ++mismatches;
+    }
+  return mismatches;
+}
+
+}  // namespace
+
 TEST(Clipping, FarOutsideEdgeMatchesTheAnalyticLine) {
   // One vertex 50000 viewports to the right: the triangle's edges must still be the exact lines.
   const int w = 256, h = 256;
@@ -202,29 +236,49 @@ TEST(Clipping, FarOutsideEdgeMatchesTheAnalyticLine) {
   glm::vec4 far(50000.0f * 2.0f, 0.37f * 50000.0f, 0.5f, 1.0f);
   std::vector<TestVertex> v = {{a, glm::vec4(1)}, {b, glm::vec4(1)}, {far, glm::vec4(1)}};
   for (Convention conv : {Convention::vulkan, Convention::gl}) {
+    int covered = 0;
+    EXPECT_EQ(analyticMismatches(v, conv, w, h, covered), 0);
+    EXPECT_GT(covered, 10000);
+  }
+}
+
+TEST(Clipping, HugeWIsTheSameTriangleAtTheEdgesOfFloat) {
+  // Scaling a vertex's clip coordinates by any s > 0 leaves its projection, and so the covered
+  // pixels, unchanged. With |w| from 1e34 up, a guard-band plane's distance (a coefficient of about
+  // 250 times w here) overflows to infinity, and clipping the edge towards the far vertex would
+  // compute t = inf / inf. Every scale whose coordinates are finite floats must still give the
+  // exact triangle.
+  const int w = 256, h = 256;
+  glm::vec4 a = windowToClip(10.25f, 20.5f, w, h), b = windowToClip(60.75f, 230.0f, w, h);
+  glm::vec4 far(50000.0f * 2.0f, 0.37f * 50000.0f, 0.5f, 1.0f);
+  const float scales[][3] = {{1e34f, 1e34f, 1.0f}, {1e37f, 3e36f, 1.0f},  {3e38f, 1.0f, 1.0f},
+                             {1.0f, 1e38f, 1e33f}, {1e36f, 1e36f, 3e33f}, {2e37f, 5.0f, 3e33f}};
+  for (const auto& s : scales) {
+    std::vector<TestVertex> v = {
+        {a * s[0], glm::vec4(1)}, {b * s[1], glm::vec4(1)}, {far * s[2], glm::vec4(1)}};
+    for (Convention conv : {Convention::vulkan, Convention::gl}) {
+      int covered = 0;
+      EXPECT_EQ(analyticMismatches(v, conv, w, h, covered), 0)
+          << "scales " << s[0] << " " << s[1] << " " << s[2];
+      EXPECT_GT(covered, 10000);
+    }
+  }
+}
+
+TEST(Clipping, ExtremeFiniteVerticesGiveDefinedResults) {
+  // Random finite coordinates over the whole float range: every draw finishes, and the pixels
+  // written hold whole coverage counts (UBSan builds check that no conversion is undefined).
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> e(-130, 127);
+  std::uniform_real_distribution<float> mantissa(-2.0f, 2.0f);
+  auto any = [&] { return std::ldexp(mantissa(rng), e(rng)); };  // |x| < 2^128: finite
+  std::vector<TestVertex> v;
+  for (int i = 0; i < 3000; ++i) v.push_back({glm::vec4(any(), any(), any(), any()), glm::vec4(1)});
+  for (Convention conv : {Convention::vulkan, Convention::gl}) {
     PipelineState st;
     st.convention = conv;
-    Counts c = countCoverage(v, nullptr, w, h, st);
-    auto win = [&](glm::vec4 p) {
-      return glm::dvec2((p.x / p.w * 0.5 + 0.5) * w, (p.y / p.w * 0.5 + 0.5) * h);
-    };
-    glm::dvec2 A = win(a), B = win(b), F = win(far);
-    int mismatches = 0, covered = 0;
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        glm::dvec2 p(x + 0.5, y + 0.5);
-        double d0 = lineDistance(A, B, p), d1 = lineDistance(B, F, p), d2 = lineDistance(F, A, p);
-        double sgn = lineDistance(A, B, F) > 0 ? 1 : -1;
-        d0 *= sgn, d1 *= sgn, d2 *= sgn;
-        // Pixels within 1/64 px of an edge depend on vertex snapping: not decided analytically.
-        if (std::fabs(d0) < 1.0 / 64 || std::fabs(d1) < 1.0 / 64 || std::fabs(d2) < 1.0 / 64)
-          continue;
-        bool inside = d0 > 0 && d1 > 0 && d2 > 0;
-        covered += inside;
-        if (c.at(x, y) != (inside ? 1.0f : 0.0f)) ++mismatches;
-      }
-    EXPECT_EQ(mismatches, 0);
-    EXPECT_GT(covered, 10000);
+    Counts c = countCoverage(v, nullptr, 48, 40, st);
+    for (float k : c.c) ASSERT_TRUE(k >= 0.0f && k <= 1000.0f && k == std::floor(k)) << k;
   }
 }
 

@@ -2,6 +2,8 @@
 // run, and with a pixel trace attached.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 
@@ -32,7 +34,9 @@ std::vector<TestVertex> busyScene() {
   return v;
 }
 
-std::vector<uint8_t> render(Format f, bool depthTest, int threads, bool simd) {
+// Blended: every fragment shaded in submission order. Opaque (alpha 1, no blending, as every
+// glTF scene's default path): hidden surfaces are removed before shading.
+std::vector<uint8_t> render(Format f, bool depthTest, int threads, bool simd, bool opaque = false) {
   setThreadCount(threads);
   setSimdEnabled(simd);
   ColorTarget color(333, 257, f);  // odd sizes: partial quads and tiles at the edges
@@ -40,11 +44,14 @@ std::vector<uint8_t> render(Format f, bool depthTest, int threads, bool simd) {
   color.clear(glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
   depth.clear(1.0f);
   PipelineState st;
-  st.blend.enable = true;
+  st.blend.enable = !opaque;
   st.blend.srcColorFactor = BlendFactor::srcAlpha;
   st.blend.dstColorFactor = BlendFactor::oneMinusSrcAlpha;
   st.depth = {depthTest, depthTest, CompareOp::lessOrEqual};
-  drawList(busyScene(), st, Framebuffer{&color, &depth});
+  std::vector<TestVertex> v = busyScene();
+  if (opaque)
+    for (auto& tv : v) tv.color.w = 1.0f;
+  drawList(v, st, Framebuffer{&color, &depth});
   std::vector<uint8_t> bytes(color.data(), color.data() + color.sizeBytes());
   const uint8_t* d = reinterpret_cast<const uint8_t*>(depth.data());
   bytes.insert(bytes.end(), d, d + size_t(333) * 257 * 4);
@@ -58,16 +65,18 @@ std::vector<uint8_t> render(Format f, bool depthTest, int threads, bool simd) {
 TEST(Determinism, SameBytesForEveryThreadCountAndLaneType) {
   for (Format f : {Format::rgba8Srgb, Format::rgba16Float, Format::rgba32Float}) {
     for (bool depthTest : {false, true}) {
-      std::vector<uint8_t> ref = render(f, depthTest, 1, false);
-      for (int threads : {1, 2, 8}) {
-        for (bool simd : {true, false}) {
-          if (threads == 1 && !simd) continue;
-          EXPECT_TRUE(render(f, depthTest, threads, simd) == ref)
-              << formatName(f) << " depth " << depthTest << " threads " << threads << " simd "
-              << simd;
+      for (bool opaque : {false, true}) {
+        std::vector<uint8_t> ref = render(f, depthTest, 1, false, opaque);
+        for (int threads : {1, 2, 8}) {
+          for (bool simd : {true, false}) {
+            if (threads == 1 && !simd) continue;
+            EXPECT_TRUE(render(f, depthTest, threads, simd, opaque) == ref)
+                << formatName(f) << " depth " << depthTest << " opaque " << opaque << " threads "
+                << threads << " simd " << simd;
+          }
         }
+        EXPECT_TRUE(render(f, depthTest, 2, true, opaque) == ref) << "repeat run";
       }
-      EXPECT_TRUE(render(f, depthTest, 2, true) == ref) << "repeat run";
     }
   }
 }
@@ -221,25 +230,78 @@ TEST(HiddenSurfaceRemoval, Avx2PassOneMatchesTheQuadPath) {
 
 TEST(Trace, TracedOpaqueDrawWritesTheSameBytesAsTheUntracedOne) {
   // Opaque pure shading takes hidden-surface removal; untraced, its pass 1 may run in AVX2 while a
-  // traced draw records it quad by quad. The bytes must not differ.
+  // traced draw records it quad by quad. The bytes must not differ, and the trace must tell the
+  // pixel's history as submission order and the depth test decide it.
   std::vector<TestVertex> v = busyScene();
   for (auto& tv : v) tv.color.w = 1.0f;
+  const int w = 333, h = 257, px = 170, py = 101;
   for (Convention conv : {Convention::vulkan, Convention::gl}) {
     DrawCall call;
     call.state.convention = conv;
     call.state.depth = {true, true, CompareOp::less};
     call.vertexCount = uint32_t(v.size());
-    ColorTarget a(333, 257, Format::rgba8Unorm), b(333, 257, Format::rgba8Unorm);
-    DepthTarget da(333, 257), db(333, 257);
+    ColorTarget a(w, h, Format::rgba8Unorm), b(w, h, Format::rgba8Unorm);
+    DepthTarget da(w, h), db(w, h);
     DrawStats sa = draw(call, Framebuffer{&a, &da}, PassVS{v.data()}, ColorFS{});
     PixelTrace trace;
-    trace.x = 170;
-    trace.y = 101;
+    trace.x = px;
+    trace.y = py;
     DrawStats sb = drawTraced(call, Framebuffer{&b, &db}, PassVS{v.data()}, ColorFS{}, trace);
     EXPECT_TRUE(std::equal(a.data(), a.data() + a.sizeBytes(), b.data()));
-    EXPECT_TRUE(std::equal(da.data(), da.data() + 333 * 257, db.data()));
+    EXPECT_TRUE(std::equal(da.data(), da.data() + w * h, db.data()));
     EXPECT_EQ(sa.earlyRejected, sb.earlyRejected);
     EXPECT_EQ(sa.quads, sb.quads);
-    EXPECT_FALSE(trace.fragments.empty());
+
+    // Independently: the triangles covering the pixel, in submission order (additive blending of
+    // one triangle at a time), and the depth each has there (a depth-only draw of each).
+    std::vector<uint32_t> expected;
+    std::vector<float> expectedDepth;
+    for (uint32_t tri = 0; tri < v.size() / 3; ++tri) {
+      ColorTarget one(w, h, Format::rgba32Float);
+      DepthTarget oneDepth(w, h);
+      one.clear(glm::vec4(0.0f));
+      oneDepth.clear(1.0f);
+      PipelineState s1;
+      s1.convention = conv;
+      s1.blend = additive();
+      s1.depth = {true, true, CompareOp::always};
+      std::vector<TestVertex> t(v.begin() + tri * 3, v.begin() + tri * 3 + 3);
+      drawList(t, s1, Framebuffer{&one, &oneDepth}, ConstFS{});
+      if (one.read(px, py).x != 0.0f) {
+        expected.push_back(tri);
+        expectedDepth.push_back(oneDepth.data()[size_t(py) * size_t(w) + size_t(px)]);
+      }
+    }
+    ASSERT_GE(expected.size(), 3u) << "pick a busier pixel";
+    ASSERT_EQ(trace.fragments.size(), expected.size());
+    float best = 1.0f;  // the cleared depth
+    size_t winner = expected.size();
+    for (size_t i = 0; i < expected.size(); ++i) {
+      const FragmentRecord& r = trace.fragments[i];
+      EXPECT_EQ(r.primitiveId, expected[i]) << i;
+      EXPECT_EQ(r.depth, expectedDepth[i]) << i;
+      EXPECT_TRUE(r.depthTested && r.earlyDepth) << i;
+      EXPECT_EQ(r.storedDepth, best) << i;
+      EXPECT_EQ(r.depthPassed, expectedDepth[i] < best) << i;
+      if (r.depthPassed) {
+        best = expectedDepth[i];
+        winner = i;
+      }
+    }
+    ASSERT_LT(winner, expected.size());
+    // Only the last fragment to pass was shaded and written; its colour is in the image.
+    for (size_t i = 0; i < expected.size(); ++i) {
+      const FragmentRecord& r = trace.fragments[i];
+      EXPECT_EQ(r.shaded, i == winner) << i;
+      EXPECT_EQ(r.written, i == winner) << i;
+    }
+    const FragmentRecord& won = trace.fragments[winner];
+    ASSERT_EQ(won.varyings.size(), 4u);
+    EXPECT_EQ(won.color,
+              glm::vec4(won.varyings[0], won.varyings[1], won.varyings[2], won.varyings[3]));
+    const glm::u8vec4 pixel = b.read8(px, py);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_EQ(int(pixel[k]), int(std::lrint(std::clamp(won.color[k], 0.0f, 1.0f) * 255.0f)));
+    EXPECT_EQ(db.data()[size_t(py) * size_t(w) + size_t(px)], best);
   }
 }

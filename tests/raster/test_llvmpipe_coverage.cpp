@@ -3,6 +3,8 @@
 // The test skips (visibly) where no EGL/GL is available.
 #include <gtest/gtest.h>
 
+#include "glref/gl_or_skip.h"
+
 #include <iostream>
 #include <random>
 
@@ -108,7 +110,7 @@ class LlvmpipeCoverage : public ::testing::Test {
   void SetUp() override {
     std::string why;
     gl_ = glref::Context::create(&why);
-    if (!gl_) GTEST_SKIP() << "no OpenGL reference available: " << why;
+    if (!gl_) TESSERA_NO_GL_REFERENCE(why);
     std::cout << "reference: " << gl_->renderer() << "\n";
   }
   std::unique_ptr<glref::Context> gl_;

@@ -2,6 +2,8 @@
 // vertex, discard and depth output, scissor, colour write mask, viewport depth range, index types.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "shaders.h"
 
 using namespace tessera;
@@ -174,6 +176,41 @@ TEST(OutputMerger, ScissorWriteMaskAndViewportDepthRange) {
   }
 }
 
+TEST(OutputMerger, ScissorsAtTheEdgesOfInt32) {
+  // Found by fuzz_raster: the scissor's far edge x + width - 1 overflowed int32. It is computed in
+  // 64 bits (any offset, as GL allows); a negative extent is refused, as GL and Vulkan do.
+  std::vector<TestVertex> v = {{{-1, -1, 0.5f, 1}, glm::vec4(1)},
+                               {{3, -1, 0.5f, 1}, glm::vec4(1)},
+                               {{-1, 3, 0.5f, 1}, glm::vec4(1)}};
+  const int32_t lo = std::numeric_limits<int32_t>::min(), hi = std::numeric_limits<int32_t>::max();
+  struct Case {
+    Rect r;
+    int x0, y0, x1, y1;  // the pixels expected inside (inclusive), or x0 > x1 for none
+  };
+  const Case cases[] = {{{lo, lo, hi, hi}, 1, 0, 0, 11},  // far edge lo + hi - 1 = -2: empty
+                        {{lo + 5, 3, hi, 4}, 0, 3, 3, 6}, {{-5, 2, hi, 3}, 0, 2, 15, 4},
+                        {{hi, 0, hi, 100}, 1, 0, 0, 11},  {{5, hi - 1, hi, hi}, 1, 0, 0, 11},
+                        {{-40, -40, 45, 48}, 0, 0, 4, 7}, {{lo, 0, 0, 12}, 1, 0, 0, 11}};
+  for (const Case& k : cases) {
+    ColorTarget c(16, 12, Format::rgba8Unorm);
+    c.clear(glm::vec4(0.0f));
+    PipelineState st;
+    st.scissor = k.r;
+    drawList(v, st, Framebuffer{&c, nullptr}, ConstFS{});
+    for (int y = 0; y < 12; ++y)
+      for (int x = 0; x < 16; ++x) {
+        const bool in = x >= k.x0 && x <= k.x1 && y >= k.y0 && y <= k.y1;
+        ASSERT_EQ(c.read8(x, y).r, in ? 255 : 0) << k.r.x << " " << k.r.y << " " << x << "," << y;
+      }
+  }
+  ColorTarget c(16, 12, Format::rgba8Unorm);
+  PipelineState st;
+  st.scissor = Rect{0, 0, -1, 5};
+  EXPECT_THROW(drawList(v, st, Framebuffer{&c, nullptr}, ConstFS{}), std::invalid_argument);
+  st.scissor = Rect{0, 0, 5, lo};
+  EXPECT_THROW(drawList(v, st, Framebuffer{&c, nullptr}, ConstFS{}), std::invalid_argument);
+}
+
 TEST(InputAssembly, IndexTypesAndOutOfRangeIndices) {
   std::vector<TestVertex> v = {{{-1, -1, 0.5f, 1}, glm::vec4(1)},
                                {{3, -1, 0.5f, 1}, glm::vec4(1)},
@@ -217,36 +254,114 @@ TEST(Targets, AbsurdSizesAreRefusedClearly) {
 }
 
 namespace {
+// Throws when it shades triangle `throwOn`: the draw stops in the middle of pass 2 of
+// hidden-surface removal, after pass 1 has recorded that triangle as the owner of its pixels.
+// (One type for the failing and the following draw: the winner buffer is per functor type.)
 struct ThrowingFS {
+  int throwOn = -1;
   template <class T>
   void operator()(const ColorVaryings<T>& in, Fragment<T>& frag) const {
-    if (frag.gl_PrimitiveID == 1) throw std::runtime_error("functor failed");
+    if (frag.gl_PrimitiveID == throwOn) throw std::runtime_error("functor failed");
     frag.color = in.color;
   }
 };
 }  // namespace
 
 TEST(FragmentStage, AnExceptionFromAFunctorLeavesTheNextDrawIntact) {
-  // The exception reaches the caller, and the per-thread buffers of hidden-surface removal are
-  // left clean: a following draw renders exactly what it renders on its own.
-  setThreadCount(1);
-  std::vector<TestVertex> v = {{{-1, -1, 0.5f, 1}, {1, 0, 0, 1}}, {{3, -1, 0.5f, 1}, {1, 0, 0, 1}},
-                               {{-1, 3, 0.5f, 1}, {1, 0, 0, 1}},  {{-1, -1, 0.4f, 1}, {0, 1, 0, 1}},
-                               {{1, -1, 0.4f, 1}, {0, 1, 0, 1}},  {{-1, 1, 0.4f, 1}, {0, 1, 0, 1}}};
+  // The exception reaches the caller, and the per-thread winner buffer of hidden-surface removal
+  // is left clean. The next draw's triangle covers only half of its bounding box: a stale owner
+  // left in the other half would be shaded there as if the new triangle covered it.
+  setThreadCount(1);  // one thread: the next draw reuses the same per-thread buffer
+  std::vector<TestVertex> full = {{{-1, -1, 0.5f, 1}, {1, 0, 0, 1}},
+                                  {{3, -1, 0.5f, 1}, {1, 0, 0, 1}},
+                                  {{-1, 3, 0.5f, 1}, {1, 0, 0, 1}}};
   PipelineState st;
   st.depth = {true, true, CompareOp::less};
-  ColorTarget a(64, 64, Format::rgba8Unorm), b(64, 64, Format::rgba8Unorm);
-  DepthTarget da(64, 64), db(64, 64);
-  EXPECT_THROW(drawList(v, st, Framebuffer{&a, &da}, ThrowingFS{}), std::runtime_error);
-  std::vector<TestVertex> one(v.begin(), v.begin() + 3);
+  ColorTarget a(64, 64, Format::rgba8Unorm);
+  DepthTarget da(64, 64);
   a.clear(glm::vec4(0.0f));
   da.clear(1.0f);
-  drawList(one, st, Framebuffer{&a, &da});
-  setThreadCount(2);
-  b.clear(glm::vec4(0.0f));
-  db.clear(1.0f);
-  drawList(one, st, Framebuffer{&b, &db});
-  EXPECT_TRUE(std::equal(a.data(), a.data() + a.sizeBytes(), b.data()));
-  EXPECT_EQ(a.read8(10, 10).x, 255);
+  EXPECT_THROW(drawList(full, st, Framebuffer{&a, &da}, ThrowingFS{0}), std::runtime_error);
+  // A right triangle with its corner at pixel (2, 2) and legs 28 pixels long.
+  std::vector<TestVertex> half = {{windowToClip(2, 2, 64, 64, 0.4f), {0, 1, 0, 1}},
+                                  {windowToClip(30, 2, 64, 64, 0.4f), {0, 1, 0, 1}},
+                                  {windowToClip(2, 30, 64, 64, 0.4f), {0, 1, 0, 1}}};
+  a.clear(glm::vec4(0.0f));
+  da.clear(1.0f);
+  DrawStats s = drawList(half, st, Framebuffer{&a, &da}, ThrowingFS{-1});
+  int inside = 0;
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      // Pixel centres strictly inside the triangle (x + y < 32 less than half a pixel's margin).
+      const float cx = float(x) + 0.5f, cy = float(y) + 0.5f;
+      const bool in = cx > 2 && cy > 2 && cx + cy < 32 - 0.01f;
+      const bool out = cx < 2 || cy < 2 || cx + cy > 32 + 0.01f;
+      if (in) {
+        ++inside;
+        EXPECT_EQ(a.read8(x, y), glm::u8vec4(0, 255, 0, 255)) << x << "," << y;
+      } else if (out) {
+        EXPECT_EQ(a.read8(x, y), glm::u8vec4(0, 0, 0, 0)) << x << "," << y;
+      }
+    }
+  }
+  EXPECT_GT(inside, 300);
+  // The 28 centres on the diagonal go to one side or the other by the fill rule; nothing else.
+  EXPECT_TRUE(s.fragments == uint64_t(inside) || s.fragments == uint64_t(inside + 28))
+      << s.fragments << " fragments, " << inside << " inside";
   setThreadCount(0);
+}
+
+namespace {
+// Colour = the share of its quad's lanes that are not helpers: an output that depends on
+// gl_HelperInvocation, as a loop that runs until the quad's real lanes are done does.
+template <bool kDeclared>
+struct LiveLanesFS {
+  static constexpr bool readsHelperInvocation = kDeclared;
+  template <class T>
+  void operator()(const ColorVaryings<T>&, Fragment<T>& frag) const {
+    const unsigned helpers = frag.gl_HelperInvocation.bits();
+    const int live = 4 - __builtin_popcount(helpers);
+    frag.color = glm::vec<4, T>(T(float(live) / 4.0f), T(0.0f), T(0.0f), T(1.0f));
+  }
+};
+}  // namespace
+
+TEST(FragmentStage, HiddenSurfaceRemovalDoesNotChangeWhatAFunctorObserves) {
+  // Hand-checked case: a screen-filling triangle A (z 0.5), then a nearer rectangle B (z 0.3)
+  // whose right edge x = 31 splits the quads of columns 30 and 31. In submission order A is
+  // shaded on whole quads (four live lanes), so every pixel of A left visible is 1.0 (255). With
+  // hidden surfaces removed first, A would be shaded in column 31 with only its two visible lanes
+  // live and read 0.5 (128) there.
+  std::vector<TestVertex> v = {{{-1, -1, 0.5f, 1}, glm::vec4(1)},
+                               {{3, -1, 0.5f, 1}, glm::vec4(1)},
+                               {{-1, 3, 0.5f, 1}, glm::vec4(1)}};
+  const glm::vec4 b00 = windowToClip(0, 0, 64, 64, 0.3f), b10 = windowToClip(31, 0, 64, 64, 0.3f),
+                  b01 = windowToClip(0, 64, 64, 64, 0.3f), b11 = windowToClip(31, 64, 64, 64, 0.3f);
+  for (glm::vec4 p : {b00, b10, b11, b00, b11, b01}) v.push_back({p, glm::vec4(1)});
+  PipelineState st;
+  st.depth = {true, true, CompareOp::less};
+  for (bool simd : {true, false}) {
+    setSimdEnabled(simd);
+    ColorTarget c(64, 64, Format::rgba8Unorm);
+    DepthTarget d(64, 64);
+    c.clear(glm::vec4(0.0f));
+    d.clear(1.0f);
+    ASSERT_NO_THROW(drawList(v, st, Framebuffer{&c, &d}, LiveLanesFS<true>{}));
+    for (int y = 0; y < 64; ++y) {
+      for (int x = 31; x < 64; ++x) ASSERT_EQ(c.read8(x, y).x, 255) << x << "," << y;
+      EXPECT_GT(c.read8(0, y).x, 0) << y;  // B was drawn
+    }
+    // Undeclared, the read is refused while hidden surfaces are removed, never a silently
+    // different image; in submission order (blending on, say) it is allowed.
+    c.clear(glm::vec4(0.0f));
+    d.clear(1.0f);
+    EXPECT_THROW(drawList(v, st, Framebuffer{&c, &d}, LiveLanesFS<false>{}), std::logic_error);
+    PipelineState blended = st;
+    blended.blend.enable = true;  // ONE, ZERO: the same colours, drawn in submission order
+    c.clear(glm::vec4(0.0f));
+    d.clear(1.0f);
+    EXPECT_NO_THROW(drawList(v, blended, Framebuffer{&c, &d}, LiveLanesFS<false>{}));
+    EXPECT_EQ(c.read8(31, 5).x, 255);
+  }
+  setSimdEnabled(true);
 }

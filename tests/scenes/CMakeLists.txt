@@ -1,6 +1,7 @@
 # The glTF loader: real models (scenes/assets, and ../shared when present), a handmade file that
-# exercises every conversion, and hostile inputs that must all give a LoadError.
-tessera_test(test_gltf test_gltf.cpp)
+# exercises every conversion, and hostile inputs that must all give a LoadError, fast (each within
+# CTest's 60 s timeout, sanitizer builds included).
+tessera_test(test_gltf test_gltf.cpp QUICK "gltfHostile.*")
 target_link_libraries(test_gltf PRIVATE tessera_scenes nlohmann_json::nlohmann_json)
 
 # Computed vertex attributes: flat normals, MikkTSpace tangents against the TANGENTs real models

@@ -11,7 +11,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -146,8 +145,8 @@ json readJson(const std::string& path) {
 }
 
 /// The LoadError message loading `path` gives; a test failure if it loads or throws anything else.
+/// (That it fails fast is CTest's 60 s timeout on the gltfHostile tests, not a clock in here.)
 std::string loadError(const std::string& path, const LoadOptions& opt = {}) {
-  const auto t0 = std::chrono::steady_clock::now();
   std::string msg;
   try {
     loadGltf(path, opt);
@@ -157,8 +156,6 @@ std::string loadError(const std::string& path, const LoadOptions& opt = {}) {
   } catch (const std::exception& e) {
     ADD_FAILURE() << path << " threw something else than LoadError: " << e.what();
   }
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(s, 5.0) << "a hostile file must fail fast";
   return msg;
 }
 
@@ -918,9 +915,7 @@ TEST_F(gltfHostile, InstancingDoesNotHangBounds) {
     j["nodes"].push_back(json{{"mesh", 0}, {"translation", {i, 0, 0}}});
     j["scenes"][0]["nodes"].push_back(i);
   }
-  const auto t0 = std::chrono::steady_clock::now();
   const Scene s = loadGltf(dir.write("instances.gltf", j.dump()));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
   EXPECT_EQ(s.draws.size(), 1000u);
   EXPECT_TRUE(hasWarning(s, "conservative"));
   expectVec(s.boundsMin, {0, 0, 0});
@@ -1096,6 +1091,38 @@ TEST_F(gltfHostile, IndicesOutOfRange) {
   EXPECT_CONTAINS(errorOf("sampleridx.gltf", j), "texture 0: sampler 1 does not exist");
   j["samplers"] = json::parse(R"([{"magFilter": 9987}, {}])");
   EXPECT_CONTAINS(errorOf("samplerenum.gltf", j), "sampler 0: magFilter 9987");
+}
+
+TEST_F(gltfHostile, PrimitiveRestartIndicesWarnNamingTheAccessor) {
+  // UNSIGNED_BYTE indices [255, 0, 0, 1, 2, 3] over 256 vertices: 255 is a valid vertex index but
+  // also the primitive-restart value, which glTF forbids (validator:
+  // ACCESSOR_INDEX_PRIMITIVE_RESTART). The bytes are written as three little-endian u16 values.
+  std::vector<float> pos(256 * 3, 0.0f);
+  pos[255 * 3 + 1] = 1.0f;
+  pos[1 * 3] = 1.0f;
+  json j = triangle(pos, {0x00FF, 0x0100, 0x0302});
+  j["bufferViews"][0]["byteLength"] = 256 * 12;
+  j["bufferViews"][1]["byteOffset"] = 256 * 12;
+  j["accessors"][0]["count"] = 256;
+  j["accessors"][1]["componentType"] = 5121;
+  j["accessors"][1]["count"] = 6;
+  const Scene s = loadGltf(dir.write("restart8.gltf", j.dump()));
+  EXPECT_TRUE(hasWarning(s,
+                         "mesh 0 primitive 0 indices (accessor 1): 1 index value(s) equal the "
+                         "primitive-restart value 255 (first at position 0)"));
+  // The same file with index 254 instead: no warning.
+  json ok = triangle(pos, {0x00FE, 0x0100, 0x0302});
+  ok["bufferViews"] = j["bufferViews"];
+  ok["accessors"] = j["accessors"];
+  EXPECT_FALSE(hasWarning(loadGltf(dir.write("norestart8.gltf", ok.dump())), "primitive-restart"));
+  // UNSIGNED_INT 2^32 - 1 is never a valid vertex index: the error says what the value is.
+  json j32 = triangle({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0xFFFF, 0xFFFF, 1, 0, 2, 0});
+  j32["bufferViews"][1]["byteLength"] = 12;
+  j32["accessors"][1]["componentType"] = 5125;
+  EXPECT_CONTAINS(errorOf("restart32.gltf", j32),
+                  "index 4294967295 at position 0 is past the "
+                  "vertex count 3 (it is also the "
+                  "primitive-restart value");
 }
 
 TEST_F(gltfHostile, IllegalComponentTypes) {

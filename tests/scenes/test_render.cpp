@@ -14,7 +14,9 @@
 //   NormalTangentTest (generated tangents) every normal-mapped test cell must shade like the cell
 //   of real geometry in its row; with the handedness sign ignored it must not.
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include "glref/gl_or_skip.h"
 
 #include <algorithm>
 #include <cmath>
@@ -350,11 +352,10 @@ Agreement comparePrimitiveIds(const Scene& s, RenderSettings rs, const char* wha
   return a;
 }
 
-#define SKIP_WITHOUT_GL()                                                   \
-  do {                                                                      \
-    std::string why_;                                                       \
-    if (!glref::Context::create(&why_))                                     \
-      GTEST_SKIP() << "no OpenGL context through EGL (llvmpipe): " << why_; \
+#define SKIP_WITHOUT_GL()                                              \
+  do {                                                                 \
+    std::string why_;                                                  \
+    if (!glref::Context::create(&why_)) TESSERA_NO_GL_REFERENCE(why_); \
   } while (0)
 
 }  // namespace

@@ -104,6 +104,44 @@ TEST_F(formats, Png8BitIsRgba8) {
             glm::vec4(srgb8ToLinear(254), srgb8ToLinear(3), srgb8ToLinear(77), 1.0f));
 }
 
+// One rule for image files (Texture2D::fromImage): grey is (g, g, g, 1) and grey + alpha is
+// (g, g, g, a), in every precision, colour or data; texel data given as a GPU format (fromPixels)
+// follows Vulkan's substitution instead, R8 r reading (r, 0, 0, 1).
+TEST_F(formats, GreyFilesAreGreyAndR8TexelsAreRed) {
+  const std::vector<uint8_t> g8 = {0, 77, 200, 255};
+  for (bool srgb : {false, true}) {
+    const Texture2D t =
+        Texture2D::load(write("grey8.png", 4, 1, 1, OIIO::TypeDesc::UINT8, g8.data()), srgb);
+    EXPECT_EQ(t.format(), srgb ? TexelFormat::rgba8Srgb : TexelFormat::rgba8);
+    for (int x = 0; x < 4; ++x) {
+      const float v = srgb ? srgb8ToLinear(g8[size_t(x)]) : unorm8ToFloat(g8[size_t(x)]);
+      EXPECT_EQ(t.texel(0, x, 0), glm::vec4(v, v, v, 1.0f)) << x << " srgb " << srgb;
+      EXPECT_EQ(sampleNearest(t, x, 0), glm::vec4(v, v, v, 1.0f)) << x;
+    }
+  }
+  const std::vector<uint16_t> g16 = {1, 40000};
+  const Texture2D t16 =
+      Texture2D::load(write("grey16.png", 2, 1, 1, OIIO::TypeDesc::UINT16, g16.data()), false);
+  EXPECT_EQ(t16.format(), TexelFormat::rgba16);
+  const float v16 = 40000.0f / 65535.0f;
+  EXPECT_EQ(t16.texel(0, 1, 0), glm::vec4(v16, v16, v16, 1.0f));
+  const std::vector<uint8_t> ga = {90, 30, 250, 255};
+  const Texture2D tga =
+      Texture2D::load(write("greyalpha.png", 2, 1, 2, OIIO::TypeDesc::UINT8, ga.data()), false);
+  const float g = unorm8ToFloat(90);
+  EXPECT_EQ(tga.texel(0, 0, 0), glm::vec4(g, g, g, unorm8ToFloat(30)));
+  const std::vector<float> gf = {-0.5f, 7.25f};
+  const Texture2D tf =
+      Texture2D::load(write("greyf.exr", 2, 1, 1, OIIO::TypeDesc::FLOAT, gf.data()), false);
+  EXPECT_EQ(tf.texel(0, 1, 0), glm::vec4(7.25f, 7.25f, 7.25f, 1.0f));
+  // The same bytes as GPU texels.
+  const Texture2D r8 = Texture2D::fromPixels(4, 1, 1, 1, g8.data(), false);
+  EXPECT_EQ(r8.format(), TexelFormat::r8);
+  EXPECT_EQ(r8.texel(0, 1, 0), glm::vec4(unorm8ToFloat(77), 0.0f, 0.0f, 1.0f));
+  const Texture2D rg8 = Texture2D::fromPixels(2, 1, 2, 1, ga.data(), false);
+  EXPECT_EQ(rg8.texel(0, 0, 0), glm::vec4(unorm8ToFloat(90), unorm8ToFloat(30), 0.0f, 1.0f));
+}
+
 // Straight alpha: a translucent texel's colour is the file's colour, not colour * alpha.
 TEST_F(formats, PngAlphaStaysStraight) {
   std::vector<uint8_t> px8 = {200, 100, 50, 128, 254, 3, 77, 0};

@@ -1741,11 +1741,27 @@ bool Loader::convertPrimitive(const tinygltf::Primitive& p, const std::string& e
   std::vector<uint32_t> src;
   if (p.indices >= 0) {
     src = readIndices(p.indices, el + " indices");
-    for (size_t i = 0; i < src.size(); ++i)
+    const std::string ie = el + " indices (accessor " + std::to_string(p.indices) + ")";
+    // The all-ones value of the index type is the primitive-restart value, which glTF forbids
+    // (the validator's ACCESSOR_INDEX_PRIMITIVE_RESTART); where it is a valid vertex index it is
+    // drawn as one, as a GPU with primitive restart off would.
+    const int ct = m_.accessors[size_t(p.indices)].componentType;
+    const uint32_t restart = ct == kUByte ? 0xFFu : ct == kUShort ? 0xFFFFu : 0xFFFFFFFFu;
+    size_t restarts = 0, firstRestart = 0;
+    for (size_t i = 0; i < src.size(); ++i) {
+      if (src[i] == restart && restarts++ == 0) firstRestart = i;
       if (src[i] >= vertices)
-        fail(el + " indices (accessor " + std::to_string(p.indices) + ")",
-             "index " + std::to_string(src[i]) + " at position " + std::to_string(i) +
-                 " is past the vertex count " + std::to_string(vertices));
+        fail(ie, "index " + std::to_string(src[i]) + " at position " + std::to_string(i) +
+                     " is past the vertex count " + std::to_string(vertices) +
+                     (src[i] == restart ? " (it is also the primitive-restart value, which glTF "
+                                          "does not allow in indices)"
+                                        : ""));
+    }
+    if (restarts)
+      warn(ie, std::to_string(restarts) + " index value(s) equal the primitive-restart value " +
+                   std::to_string(restart) + " (first at position " + std::to_string(firstRestart) +
+                   "), which glTF does not allow in indices; drawn as vertex " +
+                   std::to_string(restart));
   } else {
     charge(uint64_t(vertices) * 4, el);
     src.resize(vertices);

@@ -91,29 +91,8 @@ tessera::Sampler toSampler(const scene::Sampler& g) {
 
 Texture2D toTexture(const Image& im, bool srgb) {
   const int bytes = im.type == Image::Type::u8 ? 1 : (im.type == Image::Type::u16 ? 2 : 4);
-  if (im.channels >= 3) {
-    return Texture2D::fromPixels(im.width, im.height, im.channels, bytes, im.data.data(), srgb);
-  }
-  // Luminance (and alpha): replicate into RGB.
-  const size_t n = size_t(im.width) * size_t(im.height);
-  std::vector<uint8_t> rgba(n * 4 * size_t(bytes));
-  for (size_t i = 0; i < n; ++i) {
-    const uint8_t* src = im.data.data() + i * size_t(im.channels) * size_t(bytes);
-    uint8_t* dst = rgba.data() + i * 4 * size_t(bytes);
-    for (int c = 0; c < 3; ++c) std::memcpy(dst + c * bytes, src, size_t(bytes));
-    if (im.channels == 2) {
-      std::memcpy(dst + 3 * bytes, src + bytes, size_t(bytes));
-    } else if (bytes == 1) {
-      dst[3] = 255;
-    } else if (bytes == 2) {
-      uint16_t one = 65535;
-      std::memcpy(dst + 6, &one, 2);
-    } else {
-      float one = 1.0f;
-      std::memcpy(dst + 12, &one, 4);
-    }
-  }
-  return Texture2D::fromPixels(im.width, im.height, 4, bytes, rgba.data(), srgb);
+  // An image file: grey and grey + alpha are expanded by the rule every file follows.
+  return Texture2D::fromImage(im.width, im.height, im.channels, bytes, im.data.data(), srgb);
 }
 
 glm::vec4 overdrawColor(float count) {

@@ -1,7 +1,11 @@
-// A program outside the tessera tree: draws one triangle and checks two pixels.
+// A program outside the tessera tree, built against the installed package: draws a triangle and
+// checks two pixels, then draws a camera scene the way the README shows and checks that it comes
+// out the right way up in both conventions.
 #include <cstdio>
 
 #include <tessera/raster/pipeline.h>
+#include <tessera/raster/projection.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 template <class T>
 struct Varyings {
@@ -16,12 +20,35 @@ struct VS {
   }
 };
 
+// A world-space triangle above and to the left of where the camera looks: it must appear in the
+// top-left of the picture.
+struct CameraVS {
+  glm::mat4 mvp;
+  Varyings<float> operator()(uint32_t i, glm::vec4& pos) const {
+    const glm::vec3 p[3] = {{-3.0f, 0.3f, 0.0f}, {-0.3f, 0.3f, 0.0f}, {-3.0f, 2.5f, 0.0f}};
+    pos = mvp * glm::vec4(p[i], 1.0f);
+    return {glm::vec4(1.0f, 0.0f, 0.0f, 1.0f)};
+  }
+};
+
 struct FS {
   template <class T>
   void operator()(const Varyings<T>& in, tessera::Fragment<T>& frag) const {
     frag.color = in.color;
   }
 };
+
+// Counts the red pixels in each quadrant of the picture (row 0 is the top).
+bool onlyTopLeft(const tessera::ColorTarget& t, const char* what) {
+  int counts[2][2] = {{0, 0}, {0, 0}};
+  for (int y = 0; y < t.height(); ++y)
+    for (int x = 0; x < t.width(); ++x)
+      if (t.read8(x, y).r == 255) ++counts[y * 2 / t.height()][x * 2 / t.width()];
+  std::printf(
+      "consumer: %s: red pixels top-left %d, top-right %d, bottom-left %d, bottom-right %d\n", what,
+      counts[0][0], counts[0][1], counts[1][0], counts[1][1]);
+  return counts[0][0] > 100 && counts[0][1] == 0 && counts[1][0] == 0 && counts[1][1] == 0;
+}
 
 int main() {
   tessera::ColorTarget target(8, 8, tessera::Format::rgba8Unorm);
@@ -32,6 +59,33 @@ int main() {
   glm::u8vec4 a = target.read8(0, 0), b = target.read8(7, 7);
   if (a.g != 255 || b.g != 255) {
     std::printf("consumer: unexpected pixels\n");
+    return 1;
+  }
+
+  const glm::mat4 view = glm::lookAt(glm::vec3(0, 0, 5), glm::vec3(0), glm::vec3(0, 1, 0));
+  const float fovy = glm::radians(60.0f), aspect = 64.0f / 48.0f;
+  bool ok = true;
+  for (tessera::Convention c : {tessera::Convention::vulkan, tessera::Convention::gl}) {
+    tessera::ColorTarget picture(64, 48, tessera::Format::rgba8Unorm);
+    picture.clear(glm::vec4(0.0f));
+    tessera::DrawCall camera;
+    camera.vertexCount = 3;
+    camera.state.convention = c;
+    const glm::mat4 mvp = tessera::perspective(fovy, aspect, 0.1f, 100.0f, c) * view;
+    tessera::draw(camera, tessera::Framebuffer{&picture, nullptr}, CameraVS{mvp}, FS{});
+    ok = onlyTopLeft(picture, c == tessera::Convention::vulkan ? "vulkan" : "gl") && ok;
+  }
+  // glm::perspective is GL's projection: right under Convention::gl.
+  tessera::ColorTarget picture(64, 48, tessera::Format::rgba8Unorm);
+  picture.clear(glm::vec4(0.0f));
+  tessera::DrawCall camera;
+  camera.vertexCount = 3;
+  camera.state.convention = tessera::Convention::gl;
+  const glm::mat4 mvp = glm::perspective(fovy, aspect, 0.1f, 100.0f) * view;
+  tessera::draw(camera, tessera::Framebuffer{&picture, nullptr}, CameraVS{mvp}, FS{});
+  ok = onlyTopLeft(picture, "gl with glm::perspective") && ok;
+  if (!ok) {
+    std::printf("consumer: the camera scene is not the right way up\n");
     return 1;
   }
   std::printf("consumer: ok\n");

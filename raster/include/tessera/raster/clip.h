@@ -11,9 +11,12 @@
 // Triangles crossing w = 0 (a vertex behind the eye) are handled by the near/w planes: the part in
 // front of the eye is kept and no pixel is lost or added.
 //
-// Each new vertex is computed from the edge's inside vertex towards its outside vertex, whatever
-// the edge's direction in the triangle, so that two triangles sharing a clipped edge get
-// bit-identical new vertices and the mesh stays watertight after clipping.
+// Each new vertex is interpolated from the edge's endpoint nearer to it (the parameter stays
+// small and precise even when w spans 1e34 along the edge), chosen by which endpoint is inside,
+// whatever the edge's direction in the triangle, so that two triangles sharing a clipped edge get
+// bit-identical new vertices and the mesh stays watertight after clipping. Where float overflows
+// (|w| from about 1e34, a plane distance becomes infinite) the edge is computed in double; any
+// finite input gives finite, correctly placed vertices.
 #pragma once
 
 #include <cstdint>

@@ -11,6 +11,7 @@
 //       static constexpr bool discards = false;     // calls frag.discard(...)
 //       static constexpr bool writesDepth = false;  // writes frag.gl_FragDepth
 //       static constexpr bool sideEffects = false;  // writes memory other than frag (see below)
+//       static constexpr bool readsHelperInvocation = false;  // reads frag.gl_HelperInvocation
 //     };
 //
 // It runs once per 2x2 quad, on all four lanes at once: lanes whose pixel the triangle does not
@@ -23,7 +24,13 @@
 // default assumption: it only writes `frag`) and draws without blending lets a tile remove hidden
 // surfaces first and shade only the fragments that end up visible, as tile-based GPUs do: the
 // image is bit-identical, the functor runs less. Declare `sideEffects = true` for a functor whose
-// invocations themselves matter (one that records into a buffer, say).
+// invocations themselves matter (one that records into a buffer, say), and
+// `readsHelperInvocation = true` for one whose results depend on which lanes are helpers (a loop
+// that runs until the quad's real lanes are done, say): hidden-surface removal shades a quad with
+// only its visible lanes live, so such a functor would see another helper mask than in submission
+// order. Both declarations turn the shortcut off. A functor that reads gl_HelperInvocation
+// without declaring it is stopped at the read with std::logic_error while surfaces are being
+// removed (never a silently different image), as one that discards without declaring it is.
 #pragma once
 
 #include <cstdint>
@@ -37,6 +44,33 @@
 
 namespace tessera {
 
+/// gl_HelperInvocation: reads as the lane mask (a qbool). During hidden-surface removal, which
+/// only a functor that does not declare readsHelperInvocation gets, a read throws.
+template <class B>
+class HelperInvocation {
+ public:
+  HelperInvocation() = default;
+  HelperInvocation(B lanes) : lanes_(lanes) {}
+  operator B() const {
+    if (guarded_) throwUndeclaredRead();
+    return lanes_;
+  }
+  bool operator[](int lane) const { return B(*this)[lane]; }
+  unsigned bits() const { return B(*this).bits(); }
+  /// For the pipeline: reads of this value would not match the submission-order render.
+  void guard() { guarded_ = true; }
+
+ private:
+  [[noreturn]] static void throwUndeclaredRead() {
+    throw std::logic_error(
+        "fragment functor read gl_HelperInvocation without declaring `static constexpr bool "
+        "readsHelperInvocation = true` (needed to disable hidden-surface removal, which changes "
+        "the helper lanes)");
+  }
+  B lanes_ = false;
+  bool guarded_ = false;
+};
+
 template <class T>
 struct Fragment {
   using qbool = qbool_for<T>;
@@ -47,8 +81,8 @@ struct Fragment {
   bool gl_FrontFacing = true;
   /// Index of the triangle within its draw (after strip/fan assembly); clipping keeps it.
   int32_t gl_PrimitiveID = 0;
-  /// True in lanes whose pixel is not covered.
-  qbool gl_HelperInvocation = false;
+  /// True in lanes whose pixel is not covered (or that early depth rejected).
+  HelperInvocation<qbool> gl_HelperInvocation;
 
   // --- outputs ---
   /// layout(location = 0) out vec4: the colour sent to the output merger.
@@ -108,6 +142,11 @@ constexpr bool fsHasSideEffects() {
 template <class FS>
 constexpr bool fsWritesDepth() {
   if constexpr (requires { FS::writesDepth; }) return FS::writesDepth;
+  return false;
+}
+template <class FS>
+constexpr bool fsReadsHelperInvocation() {
+  if constexpr (requires { FS::readsHelperInvocation; }) return FS::readsHelperInvocation;
   return false;
 }
 }  // namespace detail

@@ -165,7 +165,9 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
   // colour of the last fragment that passed the depth test, a tile first resolves visibility for
   // all its triangles and then shades only the winners. Every written value is bit-identical to
   // shading in submission order; the functor just runs less often.
-  constexpr bool kPure = !fsDiscards<FS>() && !fsWritesDepth<FS>() && !fsHasSideEffects<FS>();
+  // A functor that reads gl_HelperInvocation would see the visible lanes only (fragment.h).
+  constexpr bool kPure = !fsDiscards<FS>() && !fsWritesDepth<FS>() && !fsHasSideEffects<FS>() &&
+                         !fsReadsHelperInvocation<FS>();
   const bool hsr = kPure && !plan.shade.blend.enable;
   // Pass 1 on rows of eight pixels where the CPU has AVX2 (resolve_avx2.h: the same results).
   const bool avx2Resolve = hsr && avx2Enabled();
@@ -313,6 +315,7 @@ template <class VS, class FS, class Tess = NoTessellation, class Trace = NoTrace
 DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const FS& fs,
                const Tess& tess = {}, Trace* trace = nullptr) {
   using VF = std::invoke_result_t<const VS&, uint32_t, glm::vec4&>;
+  const PinnedFloatingPoint pinned;  // the caller's rounding mode and FTZ/DAZ change nothing
   const uint32_t count = call.indexType == IndexType::none ? call.vertexCount : call.indexCount;
   detail::DrawPlan plan = detail::planDraw(call, fb, uint32_t(sizeof(VF) / sizeof(float)));
   const detail::ScratchLease lease;

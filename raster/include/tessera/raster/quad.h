@@ -191,6 +191,7 @@ class QuadShader {
     frag.gl_FrontFacing = t.frontFacing;
     frag.gl_PrimitiveID = int32_t(t.primitiveId);
     frag.gl_HelperInvocation = !B::fromBits(mask);
+    if (depthResolved) frag.gl_HelperInvocation.guard();
     fs_(in, frag);
 
     stats.quads += 1;

@@ -82,7 +82,9 @@ struct TriangleSetup {
 
 /// Sets up the triangle (v0, v1, v2) in that vertex order. Returns false when it covers no pixel
 /// centre for certain: zero area after snapping, culled by facing, or outside `bounds`.
-/// The caller has made sure all coordinates lie inside the guard band (clip.h).
+/// The caller has made sure all coordinates lie inside the guard band (clip.h); a vertex beyond
+/// the fixed-point range (2^(23 - s) pixels) or NaN also gives false, never an undefined
+/// conversion.
 bool setupTriangle(const SetupParams& params, const WindowVertex v[3], TriangleSetup& out);
 
 /// Is the pixel (i, j) covered by the setup's edge functions? (The reference definition that the

@@ -30,6 +30,21 @@ const char* schedulerName();
 /// calling thread's floating-point control state (MXCSR) is the same on return as on entry.
 void parallelFor(size_t count, const std::function<void(size_t)>& body);
 
+/// Pins the calling thread's floating-point control state (MXCSR: round to nearest, no
+/// flush-to-zero, no denormals-are-zero, exceptions masked) for the scope's lifetime and restores
+/// the caller's on exit, also when an exception leaves the scope. draw() holds one, so that what
+/// runs on the calling thread computes the same bits whatever the caller set.
+class PinnedFloatingPoint {
+ public:
+  PinnedFloatingPoint();
+  ~PinnedFloatingPoint();
+  PinnedFloatingPoint(const PinnedFloatingPoint&) = delete;
+  PinnedFloatingPoint& operator=(const PinnedFloatingPoint&) = delete;
+
+ private:
+  unsigned saved_;
+};
+
 /// Selects the SIMD lane types (true, the default) or the scalar reference lanes (false) for the
 /// draws that follow. Both give identical bytes; the switch exists to prove it. The environment
 /// variable TESSERA_SIMD=0 sets the default to false.

@@ -65,10 +65,11 @@ class Texture2D {
  public:
   Texture2D() = default;
 
-  /// Creates a texture from tightly packed pixel rows (row 0 first, which becomes t = 0).
-  /// `channels` 1..4 of `componentBytes` 1 (u8), 2 (u16 UNORM) or 4 (f32) each; `srgb` marks
-  /// 8-bit colour data as sRGB-encoded. Builds the full mip chain with `mipFilter` when `mipmaps`
-  /// is true.
+  /// Creates a texture from tightly packed texel rows (row 0 first, which becomes t = 0), read as
+  /// the GPU formats R, RG, RGB, RGBA: `channels` 1..4 of `componentBytes` 1 (u8), 2 (u16 UNORM)
+  /// or 4 (f32) each, missing components substituted as Vulkan and GL do (G = B = 0, A = 1: an
+  /// R8 texel r reads (r, 0, 0, 1)). `srgb` marks 8-bit colour data as sRGB-encoded. Builds the
+  /// full mip chain with `mipFilter` when `mipmaps` is true.
   /// Throws std::invalid_argument for sizes outside 1..16384 or a mismatched channel layout.
   static Texture2D fromPixels(int32_t width, int32_t height, int channels, int componentBytes,
                               const void* data, bool srgb, bool mipmaps = true,
@@ -77,13 +78,21 @@ class Texture2D {
   /// i must be max(1, floor(w0 / 2^i)) x max(1, floor(h0 / 2^i)).
   static Texture2D fromLevels(TexelFormat format, const std::vector<std::vector<glm::vec4>>& levels,
                               int32_t width, int32_t height);
-  /// Loads an image file through OpenImageIO (PNG, JPEG, HDR, EXR, TIFF, ...), alpha kept straight.
-  /// 8-bit files become rgba8 (or rgba8Srgb when `srgb`), 16-bit files rgba16, float files
-  /// rgba32f. One-channel files are data (r8, r16, r32f: R, with G = B = 0, A = 1), except that an
-  /// 8-bit one with `srgb` is a grey colour image (rgba8Srgb, R = G = B); grey + alpha files are
-  /// expanded to RGBA. sRGB applies to 8-bit data only (GPUs have no 16-bit or float sRGB
-  /// formats): `srgb` is ignored for wider files. Throws std::runtime_error naming the file.
-  /// (For another mip filter, call generateMipmaps(filter) on the result.)
+  /// Creates a texture from the decoded pixels of an image file, read by the file's colour model
+  /// rather than as GPU formats: one channel is grey, (g, g, g, 1), and two are grey and alpha,
+  /// (g, g, g, a), as PNG, TIFF and every other image format define them; three and four are RGB
+  /// and RGBA. This is the one rule for every image file tessera reads (load(), glTF images, cube
+  /// faces, environment maps): a grey image looks grey as a colour, and a grey height, roughness
+  /// or occlusion map has its value in R (and in G and B) for a shader to read. Otherwise as
+  /// fromPixels.
+  static Texture2D fromImage(int32_t width, int32_t height, int channels, int componentBytes,
+                             const void* data, bool srgb, bool mipmaps = true,
+                             MipFilter mipFilter = MipFilter::box);
+  /// Loads an image file through OpenImageIO (PNG, JPEG, HDR, EXR, TIFF, ...), alpha kept straight,
+  /// channels as fromImage reads them. 8-bit files become rgba8 (or rgba8Srgb when `srgb`),
+  /// 16-bit files rgba16, float files rgba32f. sRGB applies to 8-bit data only (GPUs have no
+  /// 16-bit or float sRGB formats): `srgb` is ignored for wider files. Throws std::runtime_error
+  /// naming the file. (For another mip filter, call generateMipmaps(filter) on the result.)
   static Texture2D load(const std::string& path, bool srgb, bool mipmaps = true);
 
   /// Replaces levels 1.. by a new chain computed from level 0 with `filter`.

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "tessera/raster/projection.h"
 #include "tessera/raster/state.h"
 
 namespace tessera::scene {
@@ -22,10 +23,9 @@ class SettingsError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// Right-handed perspective projection (glm::perspective's layout); zFar = 0 means infinite.
-glm::mat4 perspective(float fovyRadians, float aspect, float zNear, float zFar, Convention c);
-/// Right-handed orthographic projection for a view volume of half-extents xmag, ymag.
-glm::mat4 orthographic(float xmag, float ymag, float zNear, float zFar, Convention c);
+// The projections for each convention (raster/projection.h).
+using ::tessera::orthographic;
+using ::tessera::perspective;
 /// Right-handed look-at view matrix (glm::lookAt's).
 glm::mat4 lookAt(glm::vec3 eye, glm::vec3 centre, glm::vec3 up);
 
