@@ -85,3 +85,8 @@ if(TESSERA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+option(TESSERA_FUZZ "Build the libFuzzer targets (clang only; see docs/fuzzing.md)" OFF)
+if(TESSERA_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
