@@ -42,8 +42,14 @@ endif()
 add_library(tessera_flags INTERFACE)
 target_compile_options(tessera_flags INTERFACE -ffp-contract=off -fno-fast-math -Wall -Wextra)
 if(TESSERA_SANITIZE)
-  target_compile_options(tessera_flags INTERFACE -fsanitize=${TESSERA_SANITIZE} -fno-omit-frame-pointer)
-  target_link_options(tessera_flags INTERFACE -fsanitize=${TESSERA_SANITIZE})
+  set(_tessera_sanitize ${TESSERA_SANITIZE})
+  if(TESSERA_SANITIZE MATCHES "undefined" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC's -fsanitize=undefined leaves out float-to-integer conversions that overflow (clang's
+    # includes them); they are undefined behaviour all the same.
+    string(APPEND _tessera_sanitize ",float-cast-overflow")
+  endif()
+  target_compile_options(tessera_flags INTERFACE -fsanitize=${_tessera_sanitize} -fno-omit-frame-pointer)
+  target_link_options(tessera_flags INTERFACE -fsanitize=${_tessera_sanitize})
 endif()
 install(TARGETS tessera_flags EXPORT tesseraTargets)
 

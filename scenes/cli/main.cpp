@@ -32,6 +32,7 @@
 #include "tessera/scenes/scene.h"
 #include "tessera/shading/color.h"
 #include "tessera/shading/exactmath.h"
+#include "tessera/shading/sampler.h"
 
 using namespace tessera;
 namespace fs = std::filesystem;
@@ -520,6 +521,7 @@ void run(const Options& o) {
     j["h"] = o.settings.height;
     j["threads"] = threadCount();
     j["simd"] = simdEnabled();
+    j["avx2"] = detail::avx2Enabled();  // the AVX2 kernels (on CPUs that have AVX2)
     j["view"] = scene::viewName(o.settings.view);
     j["technique"] = o.settings.view == scene::View::shaded ? o.settings.technique : "";
     j["quads"] = stats.quads;
