@@ -45,22 +45,34 @@
 namespace tessera {
 
 /// gl_HelperInvocation: reads as the lane mask (a qbool). During hidden-surface removal, which
-/// only a functor that does not declare readsHelperInvocation gets, a read throws.
+/// only a functor that does not declare readsHelperInvocation gets, a read throws. The guarded
+/// value is a bit pattern no lane mask can have (lanes are all zeros or all ones), so the type is
+/// the mask alone, and a functor that never reads it pays nothing.
 template <class B>
 class HelperInvocation {
  public:
   HelperInvocation() = default;
   HelperInvocation(B lanes) : lanes_(lanes) {}
+  /// For the pipeline: the value under hidden-surface removal, where reading it would not match
+  /// the submission-order render.
+  static HelperInvocation guarded() {
+    static_assert(sizeof(B) == 4 * sizeof(uint32_t));
+    const uint32_t pattern[4] = {kGuard, kGuard, kGuard, kGuard};
+    HelperInvocation h;
+    std::memcpy(static_cast<void*>(&h.lanes_), pattern, sizeof pattern);
+    return h;
+  }
   operator B() const {
-    if (guarded_) throwUndeclaredRead();
+    uint32_t lane0;
+    std::memcpy(&lane0, &lanes_, sizeof lane0);
+    if (lane0 == kGuard) throwUndeclaredRead();
     return lanes_;
   }
   bool operator[](int lane) const { return B(*this)[lane]; }
   unsigned bits() const { return B(*this).bits(); }
-  /// For the pipeline: reads of this value would not match the submission-order render.
-  void guard() { guarded_ = true; }
 
  private:
+  static constexpr uint32_t kGuard = 0x5a5a5a5au;
   [[noreturn]] static void throwUndeclaredRead() {
     throw std::logic_error(
         "fragment functor read gl_HelperInvocation without declaring `static constexpr bool "
@@ -68,7 +80,6 @@ class HelperInvocation {
         "the helper lanes)");
   }
   B lanes_ = false;
-  bool guarded_ = false;
 };
 
 template <class T>

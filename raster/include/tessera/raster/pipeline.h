@@ -265,7 +265,8 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
               unsigned own = 0;
               for (int i = 0; i < 4; ++i) own |= (id[i] == k ? 1u : 0u) << i;
               left &= ~own;
-              shader.shade(*owners[k].t, owners[k].varyings, qx, qy, own, rows, stats, true);
+              shader.template shade<true>(*owners[k].t, owners[k].varyings, qx, qy, own, rows,
+                                          stats);
             }
           }
         }

@@ -136,10 +136,11 @@ class QuadShader {
   }
 
   /// Shades the quad with top-left (window) pixel (qx, qy); `mask` = covered lanes. With
-  /// `depthResolved` (the second pass of hidden-surface removal) the depth test has already been
+  /// `kDepthResolved` (the second pass of hidden-surface removal) the depth test has already been
   /// done by resolve() and `mask` holds exactly the lanes this triangle wins.
+  template <bool kDepthResolved = false>
   void shade(const TriangleSetup& t, const float* vary, int32_t qx, int32_t qy, unsigned mask,
-             const QuadRows& rows, DrawStats& stats, bool depthResolved = false) {
+             const QuadRows& rows, DrawStats& stats) {
     const unsigned covered = mask;
     T l1, l2;
     const T z = barycentricsAndDepth(t, qx, qy, l1, l2);
@@ -149,7 +150,7 @@ class QuadShader {
     const bool full = rows.bothRows && qx + 1 < tv_.width;
 
     // Early depth.
-    const bool depthTest = st_.depth.testEnable && tv_.depth && !depthResolved;
+    const bool depthTest = st_.depth.testEnable && tv_.depth && !kDepthResolved;
     T stored(0.0f);
     if (depthTest) stored = loadDepth(rows, qx, mask, full);
     if constexpr (!kLateDepth) {
@@ -190,8 +191,11 @@ class QuadShader {
                                        T(float(qy) + 0.5f) + T(0.0f, 0.0f, 1.0f, 1.0f), z, q);
     frag.gl_FrontFacing = t.frontFacing;
     frag.gl_PrimitiveID = int32_t(t.primitiveId);
-    frag.gl_HelperInvocation = !B::fromBits(mask);
-    if (depthResolved) frag.gl_HelperInvocation.guard();
+    if constexpr (kDepthResolved) {
+      frag.gl_HelperInvocation = HelperInvocation<B>::guarded();
+    } else {
+      frag.gl_HelperInvocation = !B::fromBits(mask);
+    }
     fs_(in, frag);
 
     stats.quads += 1;
@@ -220,7 +224,7 @@ class QuadShader {
       }
     }
     if constexpr (Trace::enabled) {
-      if (depthResolved) {
+      if constexpr (kDepthResolved) {
         traceResolvedShading(qx, qy, mask, values, frag.color);
       } else {
         traceShaded(t, qx, qy, covered, mask, killed, depthPass, fragDepth, stored, values,
