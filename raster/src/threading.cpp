@@ -38,7 +38,7 @@ std::atomic<bool> gSimd{simdDefault()};
 
 // Round to nearest, all exceptions masked, no FTZ/DAZ: the IEEE default, set explicitly because a
 // worker may have been created by a thread with other settings.
-void pinFloatingPoint() { _mm_setcsr(0x1f80); }
+void pinFloatingPoint() { _mm_setcsr(PinnedFloatingPoint::kDefault); }
 
 // Runs body(i) for each i, remembering the first exception.
 struct ErrorSlot {
@@ -204,9 +204,6 @@ const char* schedulerName() {
   return "std";
 #endif
 }
-
-PinnedFloatingPoint::PinnedFloatingPoint() : saved_(_mm_getcsr()) { pinFloatingPoint(); }
-PinnedFloatingPoint::~PinnedFloatingPoint() { _mm_setcsr(saved_); }
 
 void parallelFor(size_t count, const std::function<void(size_t)>& body) {
   if (count == 0) return;

@@ -11,6 +11,7 @@
 
 #include "tessera/shading/color.h"
 #include "tessera/shading/exactmath.h"
+#include "tessera/shading/fpenv.h"
 
 namespace tessera {
 
@@ -253,6 +254,7 @@ void Texture2D::separableLevel(int l, MipFilter filter) {
 }
 
 void Texture2D::generateMipmaps(MipFilter filter) {
+  const PinnedFloatingPoint pinned;  // the caller's FTZ/DAZ or rounding mode change nothing
   // Rebuild the chain from level 0 (the layout may have been a single level).
   const int32_t w0 = levels_[0].width, h0 = levels_[0].height;
   std::vector<uint32_t> base8;

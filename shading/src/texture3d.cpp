@@ -1,6 +1,7 @@
 // 3D textures: storage, mip chain and the per-lane lookup kernel (see texture3d.h).
 #include "tessera/shading/texture3d.h"
 
+#include "tessera/shading/fpenv.h"
 #include "texel_storage.h"
 
 #include <algorithm>
@@ -105,6 +106,7 @@ glm::vec4 Texture3D::texel(int level, int32_t x, int32_t y, int32_t z) const {
 }
 
 void Texture3D::generateMipmaps() {
+  const PinnedFloatingPoint pinned;  // the caller's FTZ/DAZ or rounding mode change nothing
   const MipLevel3D base = levels_[0];
   const size_t n0 = size_t(base.width) * size_t(base.height) * size_t(base.depth);
   std::vector<uint32_t> base8;

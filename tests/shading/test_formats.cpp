@@ -7,6 +7,8 @@
 // unless told not to ("oiio:UnassociatedAlpha"); PngAlphaStaysStraight checks that
 // Texture2D::load tells it.
 #include <gtest/gtest.h>
+#include <xmmintrin.h>
+#include <cstring>
 
 #include <OpenImageIO/imageio.h>
 
@@ -19,6 +21,7 @@
 
 #include "tessera/shading/color.h"
 #include "tessera/shading/sampler.h"
+#include "tessera/shading/texture3d.h"
 
 using namespace tessera;
 namespace fs = std::filesystem;
@@ -140,6 +143,42 @@ TEST_F(formats, GreyFilesAreGreyAndR8TexelsAreRed) {
   EXPECT_EQ(r8.texel(0, 1, 0), glm::vec4(unorm8ToFloat(77), 0.0f, 0.0f, 1.0f));
   const Texture2D rg8 = Texture2D::fromPixels(2, 1, 2, 1, ga.data(), false);
   EXPECT_EQ(rg8.texel(0, 0, 0), glm::vec4(unorm8ToFloat(90), unorm8ToFloat(30), 0.0f, 1.0f));
+}
+
+// Mip chains are built on the caller's thread: the caller's rounding mode and FTZ/DAZ must not
+// reach them (tessera::PinnedFloatingPoint). Random floats, denormals among them, box-filtered
+// under round-towards-zero with FTZ and DAZ on give other bits unless the generator pins MXCSR.
+TEST(MipGeneration, IgnoresTheCallersFloatingPointMode) {
+  std::vector<float> px(size_t(37) * 23 * 4);
+  uint32_t state = 12345;
+  for (size_t i = 0; i < px.size(); ++i) {
+    state = state * 1664525u + 1013904223u;
+    px[i] = (i % 7 == 0) ? float(state >> 8) * 1e-45f : float(state >> 8) / float(1 << 24);
+  }
+  std::vector<uint8_t> px8(px.size());
+  for (size_t i = 0; i < px.size(); ++i) px8[i] = uint8_t(uint32_t(px[i] * 255.0f) & 255u);
+  auto chains = [&] {
+    std::vector<glm::vec4> all;
+    for (const Texture2D& t : {Texture2D::fromPixels(37, 23, 4, 4, px.data(), false),
+                               Texture2D::fromPixels(37, 23, 4, 1, px8.data(), true)})
+      for (int l = 0; l < t.levels(); ++l)
+        for (int y = 0; y < std::max(1, 23 >> l); ++y)
+          for (int x = 0; x < std::max(1, 37 >> l); ++x) all.push_back(t.texel(l, x, y));
+    const Texture3D v = Texture3D::fromPixels(9, 7, 5, 4, 4, px.data(), false);
+    for (int l = 0; l < v.levels(); ++l) all.push_back(v.texel(l, 0, 0, 0));
+    return all;
+  };
+  const std::vector<glm::vec4> reference = chains();
+  const unsigned original = _mm_getcsr();
+  const unsigned odd = 0x1f80u | (3u << 13) | (1u << 15) | (1u << 6);
+  _mm_setcsr(odd);
+  const std::vector<glm::vec4> underOdd = chains();
+  const unsigned after = _mm_getcsr() & ~0x3fu;
+  _mm_setcsr(original);
+  EXPECT_EQ(after, odd);
+  ASSERT_EQ(underOdd.size(), reference.size());
+  EXPECT_EQ(std::memcmp(underOdd.data(), reference.data(), reference.size() * sizeof(glm::vec4)),
+            0);
 }
 
 // Straight alpha: a translucent texel's colour is the file's colour, not colour * alpha.

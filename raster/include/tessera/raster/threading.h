@@ -14,6 +14,8 @@
 #include <cstddef>
 #include <functional>
 
+#include "tessera/shading/fpenv.h"  // PinnedFloatingPoint
+
 namespace tessera {
 
 /// Sets the number of threads draws use (0 = all hardware threads). Not thread-safe with draws in
@@ -29,21 +31,6 @@ const char* schedulerName();
 /// body may call parallelFor (and so draw) itself, and several threads may call it at once. The
 /// calling thread's floating-point control state (MXCSR) is the same on return as on entry.
 void parallelFor(size_t count, const std::function<void(size_t)>& body);
-
-/// Pins the calling thread's floating-point control state (MXCSR: round to nearest, no
-/// flush-to-zero, no denormals-are-zero, exceptions masked) for the scope's lifetime and restores
-/// the caller's on exit, also when an exception leaves the scope. draw() holds one, so that what
-/// runs on the calling thread computes the same bits whatever the caller set.
-class PinnedFloatingPoint {
- public:
-  PinnedFloatingPoint();
-  ~PinnedFloatingPoint();
-  PinnedFloatingPoint(const PinnedFloatingPoint&) = delete;
-  PinnedFloatingPoint& operator=(const PinnedFloatingPoint&) = delete;
-
- private:
-  unsigned saved_;
-};
 
 /// Selects the SIMD lane types (true, the default) or the scalar reference lanes (false) for the
 /// draws that follow. Both give identical bytes; the switch exists to prove it. The environment
