@@ -15,14 +15,21 @@
 
 namespace tessera::detail {
 
+/// What missing components become. `gpu`: texel data in a GPU format (R, RG, RGB, RGBA), with
+/// Vulkan's and GL's substitution (G = B = 0, A = 1). `image`: the pixels of an image file, by the
+/// file's colour model (one channel is grey, (g, g, g, 1); two are grey and alpha, (g, g, g, a)).
+enum class ChannelRule { gpu, image };
+
 /// The storage format of `channels` components of `componentBytes` each (1: UNORM8, 2: UNORM16,
 /// 4: float). Throws std::invalid_argument (message prefixed by `what`) for other layouts.
-inline TexelFormat texelFormatFor(const char* what, int channels, int componentBytes, bool srgb) {
+inline TexelFormat texelFormatFor(const char* what, int channels, int componentBytes, bool srgb,
+                                  ChannelRule rule = ChannelRule::gpu) {
   if (channels < 1 || channels > 4)
     throw std::invalid_argument(std::string(what) + ": " + std::to_string(channels) + " channels");
   if (componentBytes != 1 && componentBytes != 2 && componentBytes != 4)
     throw std::invalid_argument(std::string(what) + ": components of " +
                                 std::to_string(componentBytes) + " bytes");
+  if (rule == ChannelRule::image) channels = 4;  // grey (and alpha) is stored as RGBA
   if (componentBytes == 1) {
     return srgb && channels >= 3 ? TexelFormat::rgba8Srgb
            : channels == 1       ? TexelFormat::r8
@@ -34,28 +41,35 @@ inline TexelFormat texelFormatFor(const char* what, int channels, int componentB
 }
 
 /// Converts n tightly packed pixels into `bytes` (componentBytes 1: RGBA8, R lowest) or `floats`
-/// (UNORM16 as c / 65535, floats as they are). Missing components follow Vulkan's component
-/// substitution: G and B become 0, A becomes 1.
+/// (UNORM16 as c / 65535, floats as they are), missing components as `rule` says.
 inline void convertPixels(const void* data, size_t n, int channels, int componentBytes,
-                          uint32_t* bytes, glm::vec4* floats) {
+                          uint32_t* bytes, glm::vec4* floats, ChannelRule rule = ChannelRule::gpu) {
+  // Which source channel feeds R, G, B, A (-1: the substituted constant, 0 for RGB, 1 for A).
+  int from[4] = {0, channels >= 2 ? 1 : -1, channels >= 3 ? 2 : -1, channels == 4 ? 3 : -1};
+  if (rule == ChannelRule::image && channels <= 2) {
+    from[1] = from[2] = 0;
+    from[3] = channels == 2 ? 1 : -1;
+  }
   const uint8_t* src = static_cast<const uint8_t*>(data);
   for (size_t i = 0; i < n; ++i) {
     if (componentBytes == 1) {
       const uint8_t* p = src + i * size_t(channels);
-      uint8_t r = p[0], g = channels >= 2 ? p[1] : 0, b = channels >= 3 ? p[2] : 0;
-      uint8_t a = channels == 4 ? p[3] : 255;
-      bytes[i] = uint32_t(r) | uint32_t(g) << 8 | uint32_t(b) << 16 | uint32_t(a) << 24;
+      uint32_t v = 0;
+      for (int c = 0; c < 4; ++c)
+        v |= uint32_t(from[c] >= 0 ? p[from[c]] : (c == 3 ? 255 : 0)) << (8 * c);
+      bytes[i] = v;
       continue;
     }
     float c[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-    for (int ch = 0; ch < channels; ++ch) {
-      const uint8_t* p = src + (i * size_t(channels) + size_t(ch)) * size_t(componentBytes);
+    for (int k = 0; k < 4; ++k) {
+      if (from[k] < 0) continue;
+      const uint8_t* p = src + (i * size_t(channels) + size_t(from[k])) * size_t(componentBytes);
       if (componentBytes == 2) {
         uint16_t v;
         std::memcpy(&v, p, 2);
-        c[ch] = float(v) / 65535.0f;
+        c[k] = float(v) / 65535.0f;
       } else {
-        std::memcpy(&c[ch], p, 4);
+        std::memcpy(&c[k], p, 4);
       }
     }
     floats[i] = glm::vec4(c[0], c[1], c[2], c[3]);

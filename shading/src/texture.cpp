@@ -76,43 +76,28 @@ void Texture2D::layoutLevels(int32_t width, int32_t height, bool mipmaps) {
 
 Texture2D Texture2D::fromPixels(int32_t width, int32_t height, int channels, int componentBytes,
                                 const void* data, bool srgb, bool mipmaps, MipFilter mipFilter) {
-  Texture2D t;
-  t.format_ = detail::texelFormatFor("texture", channels, componentBytes, srgb);
-  t.layoutLevels(width, height, mipmaps);
-  detail::convertPixels(data, size_t(width) * size_t(height), channels, componentBytes,
-                        t.bytes_.data(), t.floats_.data());
-  if (mipmaps) t.generateMipmaps(mipFilter);
-  return t;
+  return fromChannels(width, height, channels, componentBytes, data, srgb, mipmaps, mipFilter,
+                      false);
 }
 
 Texture2D Texture2D::fromImage(int32_t width, int32_t height, int channels, int componentBytes,
                                const void* data, bool srgb, bool mipmaps, MipFilter mipFilter) {
-  if (channels != 1 && channels != 2)
-    return fromPixels(width, height, channels, componentBytes, data, srgb, mipmaps, mipFilter);
-  detail::texelFormatFor("image", channels, componentBytes, srgb);  // validates the layout
-  if (width < 1 || height < 1 || width > 16384 || height > 16384)   // fromPixels says why
-    return fromPixels(width, height, channels, componentBytes, data, srgb, mipmaps, mipFilter);
-  // Grey (and alpha) into RGBA: g -> (g, g, g, 1), (g, a) -> (g, g, g, a), in the file's precision.
-  const size_t n = size_t(width) * size_t(height), b = size_t(componentBytes);
-  const uint8_t* src = static_cast<const uint8_t*>(data);
-  std::vector<uint8_t> rgba(n * 4 * b);
-  uint8_t one[4];
-  if (componentBytes == 1) {
-    one[0] = 0xff;
-  } else if (componentBytes == 2) {
-    const uint16_t v = 0xffff;
-    std::memcpy(one, &v, 2);
-  } else {
-    const float v = 1.0f;
-    std::memcpy(one, &v, 4);
-  }
-  for (size_t i = 0; i < n; ++i) {
-    const uint8_t* p = src + i * size_t(channels) * b;
-    uint8_t* q = rgba.data() + i * 4 * b;
-    for (int c = 0; c < 3; ++c) std::memcpy(q + size_t(c) * b, p, b);
-    std::memcpy(q + 3 * b, channels == 2 ? p + b : one, b);
-  }
-  return fromPixels(width, height, 4, componentBytes, rgba.data(), srgb, mipmaps, mipFilter);
+  return fromChannels(width, height, channels, componentBytes, data, srgb, mipmaps, mipFilter,
+                      true);
+}
+
+Texture2D Texture2D::fromChannels(int32_t width, int32_t height, int channels, int componentBytes,
+                                  const void* data, bool srgb, bool mipmaps, MipFilter mipFilter,
+                                  bool imageFile) {
+  const detail::ChannelRule rule =
+      imageFile ? detail::ChannelRule::image : detail::ChannelRule::gpu;
+  Texture2D t;
+  t.format_ = detail::texelFormatFor("texture", channels, componentBytes, srgb, rule);
+  t.layoutLevels(width, height, mipmaps);
+  detail::convertPixels(data, size_t(width) * size_t(height), channels, componentBytes,
+                        t.bytes_.data(), t.floats_.data(), rule);
+  if (mipmaps) t.generateMipmaps(mipFilter);
+  return t;
 }
 
 Texture2D Texture2D::fromLevels(TexelFormat format,

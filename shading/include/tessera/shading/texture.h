@@ -123,6 +123,10 @@ class Texture2D {
   std::vector<MipLevel> levels_;
   std::vector<uint32_t> bytes_;
   std::vector<glm::vec4> floats_;
+  // fromPixels (imageFile false) and fromImage (true): texel_storage.h's ChannelRule.
+  static Texture2D fromChannels(int32_t width, int32_t height, int channels, int componentBytes,
+                                const void* data, bool srgb, bool mipmaps, MipFilter mipFilter,
+                                bool imageFile);
   void layoutLevels(int32_t width, int32_t height, bool mipmaps);
   void storeLinear(size_t index, const glm::vec4& linear);
   void separableLevel(int level, MipFilter filter);
