@@ -64,8 +64,8 @@ bool finite(const glm::vec4& p) {
 
 // The intersection in float, and in double where float overflows: with |w| near 1e34 and beyond
 // a plane's distance, the difference of two distances or of two coordinates can be infinite.
-// Finite floats make every product and sum of the double path finite (|a b| < 2^256), and a point
-// between two floats rounds back to a finite float.
+// In double every distance is finite (ClipPlane::distanceWide), and a point between two floats
+// rounds back to a finite float.
 ClipVertex intersect(const ClipVertex& in, float din, const ClipVertex& out, float dout,
                      const ClipPlane& plane, uint32_t stride, float*& scratch) {
   float* v = scratch;
@@ -75,12 +75,8 @@ ClipVertex intersect(const ClipVertex& in, float din, const ClipVertex& out, flo
   for (uint32_t k = 0; k < stride && ok; ++k)
     ok = std::isfinite(v[k]) || !std::isfinite(in.varyings[k]) || !std::isfinite(out.varyings[k]);
   if (ok) return r;
-  auto distance = [&](const glm::vec4& p) {
-    return ((double(plane.n.x) * p.x + double(plane.n.y) * p.y) +
-            (double(plane.n.z) * p.z + double(plane.n.w) * p.w)) +
-           double(plane.d);
-  };
-  return lerpFromNearerEnd(in, distance(in.position), out, distance(out.position), stride, v);
+  return lerpFromNearerEnd(in, plane.distanceWide(in.position), out,
+                           plane.distanceWide(out.position), stride, v);
 }
 
 }  // namespace

@@ -61,11 +61,14 @@ void runParallel(size_t count, const std::function<void(size_t)>& body, int thre
   // count is set meanwhile.
   static std::mutex arenaMutex;
   static std::shared_ptr<tbb::task_arena> cached;
+  static int cachedThreads = 0;  // what `cached` was made for (TBB may report another count)
   std::shared_ptr<tbb::task_arena> arena;
   {
     std::lock_guard<std::mutex> lock(arenaMutex);
-    if (!cached || cached->max_concurrency() != threads)
+    if (cachedThreads != threads) {
       cached = std::make_shared<tbb::task_arena>(threads);
+      cachedThreads = threads;
+    }
     arena = cached;
   }
   ErrorSlot errors;

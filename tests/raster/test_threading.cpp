@@ -32,6 +32,22 @@ std::vector<TestVertex> sceneVertices(int i) {
   return v;
 }
 
+// A cleared colour and depth target of several tiles, partial at the edges; bytes() is both.
+struct Targets {
+  ColorTarget color{150, 130, Format::rgba8Unorm};
+  DepthTarget depth{150, 130};
+  Targets() {
+    color.clear(glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    depth.clear(1.0f);
+  }
+  std::vector<uint8_t> bytes() const {
+    std::vector<uint8_t> b(color.data(), color.data() + color.sizeBytes());
+    const uint8_t* d = reinterpret_cast<const uint8_t*>(depth.data());
+    b.insert(b.end(), d, d + size_t(depth.width()) * size_t(depth.height()) * sizeof(float));
+    return b;
+  }
+};
+
 std::vector<uint8_t> drawScene(int i, const std::vector<TestVertex>& v) {
   PipelineState st;
   st.depth = {true, true, CompareOp::less};
@@ -40,15 +56,9 @@ std::vector<uint8_t> drawScene(int i, const std::vector<TestVertex>& v) {
     st.blend.srcColorFactor = BlendFactor::srcAlpha;
     st.blend.dstColorFactor = BlendFactor::oneMinusSrcAlpha;
   }
-  ColorTarget color(150, 130, Format::rgba8Unorm);  // several tiles, partial at the edges
-  DepthTarget depth(150, 130);
-  color.clear(glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-  depth.clear(1.0f);
-  drawList(v, st, Framebuffer{&color, &depth});
-  std::vector<uint8_t> bytes(color.data(), color.data() + color.sizeBytes());
-  const uint8_t* d = reinterpret_cast<const uint8_t*>(depth.data());
-  bytes.insert(bytes.end(), d, d + size_t(150) * 130 * 4);
-  return bytes;
+  Targets t;
+  drawList(v, st, Framebuffer{&t.color, &t.depth});
+  return t.bytes();
 }
 
 std::vector<uint8_t> renderScene(int i) { return drawScene(i, sceneVertices(i)); }
@@ -111,18 +121,12 @@ TEST(Threading, ADrawIssuedFromInsideAnotherDrawGivesBothTheirOwnBytes) {
     const std::vector<TestVertex> v = sceneVertices(5);
     const std::vector<uint8_t> outerAlone = drawScene(5, v), innerAlone = innerScene();
     std::vector<uint8_t> inner;
-    ColorTarget color(150, 130, Format::rgba8Unorm);
-    DepthTarget depth(150, 130);
-    color.clear(glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-    depth.clear(1.0f);
+    Targets t;
     DrawCall call;
     call.state.depth = {true, true, CompareOp::less};
     call.vertexCount = uint32_t(v.size());
-    draw(call, Framebuffer{&color, &depth}, NestingVS{v.data(), &inner}, ColorFS{});
-    std::vector<uint8_t> outer(color.data(), color.data() + color.sizeBytes());
-    const uint8_t* d = reinterpret_cast<const uint8_t*>(depth.data());
-    outer.insert(outer.end(), d, d + size_t(150) * 130 * 4);
-    EXPECT_TRUE(outer == outerAlone) << threads << " threads";
+    draw(call, Framebuffer{&t.color, &t.depth}, NestingVS{v.data(), &inner}, ColorFS{});
+    EXPECT_TRUE(t.bytes() == outerAlone) << threads << " threads";
     EXPECT_TRUE(inner == innerAlone) << threads << " threads";
   }
 }

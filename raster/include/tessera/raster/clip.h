@@ -47,6 +47,11 @@ struct ClipPlane {
     // Written out, in a fixed order, so the result does not depend on how GLM sums.
     return ((n.x * p.x + n.y * p.y) + (n.z * p.z + n.w * p.w)) + d;
   }
+  /// The same sum in double: finite for any finite p (products of floats stay below 2^256).
+  double distanceWide(const glm::vec4& p) const {
+    return ((double(n.x) * p.x + double(n.y) * p.y) + (double(n.z) * p.z + double(n.w) * p.w)) +
+           double(d);
+  }
 };
 
 /// The planes a draw clips against, in a fixed order: near, far, w, then -x, +x, -y, +y guard band.
