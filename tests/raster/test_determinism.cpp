@@ -2,12 +2,11 @@
 // run, and with a pixel trace attached.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
 #include <random>
 #include <set>
 
 #include "shaders.h"
+#include "tessera/shading/color.h"
 
 using namespace tessera;
 using namespace tessera::test;
@@ -300,8 +299,7 @@ TEST(Trace, TracedOpaqueDrawWritesTheSameBytesAsTheUntracedOne) {
     EXPECT_EQ(won.color,
               glm::vec4(won.varyings[0], won.varyings[1], won.varyings[2], won.varyings[3]));
     const glm::u8vec4 pixel = b.read8(px, py);
-    for (int k = 0; k < 4; ++k)
-      EXPECT_EQ(int(pixel[k]), int(std::lrint(std::clamp(won.color[k], 0.0f, 1.0f) * 255.0f)));
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(pixel[k], floatToUnorm8(won.color[k])) << k;
     EXPECT_EQ(db.data()[size_t(py) * size_t(w) + size_t(px)], best);
   }
 }

@@ -292,7 +292,7 @@ TEST(FragmentStage, AnExceptionFromAFunctorLeavesTheNextDrawIntact) {
   int inside = 0;
   for (int y = 0; y < 64; ++y) {
     for (int x = 0; x < 64; ++x) {
-      // Pixel centres strictly inside the triangle (x + y < 32 less than half a pixel's margin).
+      // Centres clear of the diagonal x + y = 32 (whose centres the fill rule decides).
       const float cx = float(x) + 0.5f, cy = float(y) + 0.5f;
       const bool in = cx > 2 && cy > 2 && cx + cy < 32 - 0.01f;
       const bool out = cx < 2 || cy < 2 || cx + cy > 32 + 0.01f;
