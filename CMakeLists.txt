@@ -64,7 +64,7 @@ add_subdirectory(docs)
 # The umbrella target users link: tessera::tessera.
 add_library(tessera INTERFACE)
 add_library(tessera::tessera ALIAS tessera)
-target_link_libraries(tessera INTERFACE tessera_raster tessera_shading)
+target_link_libraries(tessera INTERFACE tessera_raster tessera_shading tessera_techniques)
 if(TESSERA_SCENES)
   target_link_libraries(tessera INTERFACE tessera_scenes tessera_render)
 endif()

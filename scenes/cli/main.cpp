@@ -363,7 +363,7 @@ Options parseRender(const std::vector<std::string>& args) {
       !(*o.settings.camera.zNear < *o.settings.camera.zFar))
     throw UsageError("--near must be less than --far");
   if (o.settings.view == scene::View::shaded) {
-    const auto& names = scene::techniqueNames();
+    const auto names = scene::techniqueNames();
     if (std::find(names.begin(), names.end(), o.settings.technique) == names.end()) {
       std::string list;
       for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;

@@ -84,8 +84,8 @@ int textureCoordSet(const TextureRef& t);
 /// 6 red, 7 magenta, 8 or more white.
 glm::vec4 overdrawColor(float count);
 
-/// The techniques SceneRenderer knows (for messages and --help).
-const std::vector<std::string>& techniqueNames();
+/// The names of the registered techniques (techniques/technique.h), for messages and --help.
+std::vector<std::string> techniqueNames();
 
 class SceneRenderer {
  public:

@@ -1,0 +1,131 @@
+// The technique registry: every shading technique by name, with its description, its typed
+// parameters, what it needs from the material and the scene, its GLSL counterpart, and how it
+// draws.
+//
+// A technique is a pair of functors (vertex and fragment, templates on the lane type, written like
+// the GLSL beside them) plus what a renderer must know to drive them. A renderer (scenes/, a test,
+// a user's program) asks the registry for a technique, checks and parses the user's parameters
+// with parseParameters(), and creates a Program for one frame (camera and environment fixed);
+// the Program draws one surface per call with the technique's functors. docs/techniques.md shows
+// how to write one.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "tessera/raster/pipeline.h"
+#include "tessera/raster/target.h"
+#include "tessera/techniques/surface.h"
+
+namespace tessera::techniques {
+
+/// A bad parameter name or value, or a frame the technique cannot shade (a missing environment).
+/// The message names the technique and its valid parameters.
+struct ParameterError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+enum class ParameterType {
+  number,     ///< one float in [min, max]
+  integer,    ///< one integer in [min, max]
+  direction,  ///< x,y,z, not zero (normalised where used)
+  boolean,    ///< 0 or 1
+};
+const char* parameterTypeName(ParameterType t);
+
+/// When a parameter applies. A parameter given where it does not apply is an error, not ignored.
+enum class ParameterUse { always, withoutEnvironment, withEnvironment };
+
+struct Parameter {
+  std::string name;
+  ParameterType type = ParameterType::number;
+  std::string description;
+  std::vector<float> defaultValue;  ///< 1 value, or 3 for a direction
+  float min = 0.0f, max = 1.0f;     ///< numbers and integers
+  ParameterUse use = ParameterUse::always;
+};
+
+/// Parsed parameter values: every parameter of the technique, given or defaulted.
+class ParameterValues {
+ public:
+  float number(const std::string& name) const;
+  int integer(const std::string& name) const { return int(number(name)); }
+  bool boolean(const std::string& name) const { return number(name) != 0.0f; }
+  glm::vec3 vec3(const std::string& name) const;
+  /// Whether the user gave the parameter (false: its default).
+  bool given(const std::string& name) const;
+
+  std::map<std::string, std::vector<float>> values;
+  std::vector<std::string> givenNames;
+};
+
+/// What a technique reads, so a renderer prepares it (and says what is missing).
+struct Needs {
+  bool normals = true;    ///< vertex normals (flat normals are computed when absent)
+  bool tangents = false;  ///< tangents wherever the material has a normal map
+  enum class Environment { none, optional, required } environment = Environment::none;
+  /// The material's textures it samples, by glTF name ("baseColorTexture", ...).
+  std::vector<std::string> materialTextures;
+};
+
+/// A technique bound to its parameters and one frame: draws surfaces.
+class Program {
+ public:
+  virtual ~Program() = default;
+  /// Draws one surface with the technique's functors (the call's state, indices and vertex count
+  /// are the caller's).
+  virtual DrawStats draw(const DrawCall& call, const Framebuffer& fb,
+                         const Surface& surface) const = 0;
+  /// What the technique draws behind the geometry (an environment, say), called once after the
+  /// opaque draws and before the blended ones, where the depth buffer holds the far plane wherever
+  /// nothing was drawn. false: it draws none.
+  virtual bool hasBackground() const { return false; }
+  virtual DrawStats drawBackground(const Framebuffer& /*fb*/) const { return {}; }
+};
+
+/// GLSL source text of a technique's counterpart (GLSL 3.30 core, `#include` lines resolved).
+struct GlslSource {
+  std::string_view vertex, fragment;
+  bool empty() const { return fragment.empty(); }
+};
+
+struct Technique {
+  std::string name;
+  std::string description;  ///< one line
+  std::vector<Parameter> parameters;
+  Needs needs;
+  GlslSource glsl;
+  /// Creates the frame's program. `values` come from parseParameters(); throws ParameterError if
+  /// the frame lacks what the technique requires.
+  std::function<std::unique_ptr<Program>(const ParameterValues& values, const FrameInputs& frame)>
+      create;
+};
+
+/// Every registered technique, in registration order (the built-in ones first).
+const std::vector<const Technique*>& registry();
+/// The technique of that name, or null.
+const Technique* findTechnique(std::string_view name);
+/// Adds a technique (a user's own); throws std::invalid_argument if the name is taken or empty.
+/// Not thread-safe against concurrent registry() readers: register before rendering.
+void registerTechnique(Technique technique);
+/// "lit, mirror, ..." (for messages).
+std::string techniqueNameList();
+
+/// Checks and parses `key=value` parameters for `t`: an unknown name, a malformed or out-of-range
+/// value, or a parameter that does not apply (with or without an environment) is a
+/// ParameterError naming the technique's valid parameters. Values are text as the command line
+/// gives them: "0.2", "1", "-0.4,0.6,0.7".
+ParameterValues parseParameters(const Technique& t, const std::map<std::string, std::string>& given,
+                                bool withEnvironment);
+
+/// "name  type  default  range: description" lines for `tessera techniques`.
+std::string describe(const Technique& t);
+
+}  // namespace tessera::techniques

@@ -1,0 +1,98 @@
+// lit's registration: parameters, needs, GLSL counterpart, and the program that picks its
+// functors (with or without an environment, alpha mask or not).
+#include "tessera/techniques/lit.h"
+
+#include "tessera/raster/pipeline.h"
+#include "tessera/techniques/technique.h"
+
+namespace tessera::techniques {
+
+namespace glsl {
+extern const char lit_vert[];
+extern const char lit_frag[];
+}  // namespace glsl
+
+namespace {
+
+class LitProgram final : public Program {
+ public:
+  LitProgram(const ParameterValues& values, const FrameInputs& frame) : frame_(frame) {
+    // The view matrix is a rotation and a translation: its transpose takes view directions to
+    // world space.
+    const glm::mat3 toWorld = glm::transpose(glm::mat3(frame.view));
+    light_.toLight = glm::normalize(toWorld * values.vec3("light"));
+    light_.ambient = values.number("ambient");
+    if (frame.environment) {
+      image_.radiance = {frame.environment.radiance, {}};
+      image_.irradiance = {frame.environment.irradiance, {}};
+      image_.maxLevel = float(frame.environment.radiance->levels() - 1);
+      image_.eye = frame.eye;
+      image_.orthographic = frame.orthographic;
+      // The viewer is towards +Z of view space.
+      image_.towardsViewer = glm::normalize(toWorld * glm::vec3(0.0f, 0.0f, 1.0f));
+    }
+  }
+
+  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+    const bool mask = s.material.alphaMode == AlphaMode::mask;
+    if (frame_.environment) {
+      if (mask)
+        return tessera::draw(call, fb, lit::EnvVS{&s}, lit::EnvFS<true>{&s.material, &image_});
+      return tessera::draw(call, fb, lit::EnvVS{&s}, lit::EnvFS<false>{&s.material, &image_});
+    }
+    if (mask) return tessera::draw(call, fb, lit::VS{&s}, lit::FS<true>{&s.material, light_});
+    return tessera::draw(call, fb, lit::VS{&s}, lit::FS<false>{&s.material, light_});
+  }
+
+  bool hasBackground() const override { return bool(frame_.environment); }
+  DrawStats drawBackground(const Framebuffer& fb) const override {
+    return drawEnvironmentBackground(fb, frame_, image_.radiance);
+  }
+
+ private:
+  FrameInputs frame_;
+  lit::Light light_;
+  lit::ImageLight image_;
+};
+
+}  // namespace
+
+const Technique& litTechnique() {
+  static const Technique t = [] {
+    Technique t;
+    t.name = "lit";
+    t.description =
+        "Lambert under one directional light plus ambient, emissive, glTF normal mapping; "
+        "with --env, image-based metallic-roughness shading and the environment as background";
+    t.parameters = {
+        {"light",
+         ParameterType::direction,
+         "direction towards the light in view space (x right, y up, z towards the viewer)",
+         {-0.4f, 0.6f, 0.7f},
+         0.0f,
+         0.0f,
+         ParameterUse::withoutEnvironment},
+        {"ambient",
+         ParameterType::number,
+         "the constant term; the light contributes (1 - ambient) * max(dot(n, light), 0)",
+         {0.15f},
+         0.0f,
+         1.0f,
+         ParameterUse::withoutEnvironment},
+    };
+    t.needs.normals = true;
+    t.needs.tangents = true;
+    t.needs.environment = Needs::Environment::optional;
+    t.needs.materialTextures = {"baseColorTexture", "normalTexture", "emissiveTexture",
+                                "metallicRoughnessTexture (with --env)",
+                                "occlusionTexture (with --env)"};
+    t.glsl = {glsl::lit_vert, glsl::lit_frag};
+    t.create = [](const ParameterValues& v, const FrameInputs& f) -> std::unique_ptr<Program> {
+      return std::make_unique<LitProgram>(v, f);
+    };
+    return t;
+  }();
+  return t;
+}
+
+}  // namespace tessera::techniques

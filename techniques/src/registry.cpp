@@ -1,0 +1,211 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <deque>
+#include <sstream>
+
+#include "tessera/techniques/technique.h"
+
+namespace tessera::techniques {
+
+// The built-in techniques, one file each (src/<name>.cpp).
+const Technique& litTechnique();
+
+namespace {
+
+struct Registry {
+  std::deque<Technique> own;  // registered by users (stable addresses)
+  std::vector<const Technique*> all;
+  Registry() { all = {&litTechnique()}; }
+};
+Registry& theRegistry() {
+  static Registry r;
+  return r;
+}
+
+std::string formatValue(const std::vector<float>& v) {
+  std::ostringstream s;
+  for (size_t i = 0; i < v.size(); ++i) s << (i ? "," : "") << v[i];
+  return s.str();
+}
+
+std::string rangeText(const Parameter& p) {
+  std::ostringstream s;
+  switch (p.type) {
+    case ParameterType::number:
+    case ParameterType::integer:
+      s << p.min << ".." << p.max;
+      break;
+    case ParameterType::direction:
+      s << "x,y,z, not zero";
+      break;
+    case ParameterType::boolean:
+      s << "0 or 1";
+      break;
+  }
+  return s.str();
+}
+
+/// "light (direction x,y,z, default -0.4,0.6,0.7), ambient (number 0..1, default 0.15)".
+std::string parameterList(const Technique& t) {
+  if (t.parameters.empty()) return t.name + " has no parameters";
+  std::string s = t.name + "'s parameters: ";
+  for (size_t i = 0; i < t.parameters.size(); ++i) {
+    const Parameter& p = t.parameters[i];
+    s += (i ? ", " : "") + p.name + " (" + parameterTypeName(p.type) + " " + rangeText(p) +
+         ", default " + formatValue(p.defaultValue) + ")";
+  }
+  return s;
+}
+
+[[noreturn]] void fail(const Technique& t, const std::string& what) {
+  throw ParameterError(what + "; " + parameterList(t));
+}
+
+std::vector<float> parseNumbers(const Technique& t, const std::string& key,
+                                const std::string& value, size_t n) {
+  std::vector<float> r;
+  size_t pos = 0;
+  while (pos <= value.size()) {
+    size_t comma = value.find(',', pos);
+    if (comma == std::string::npos) comma = value.size();
+    const std::string item = value.substr(pos, comma - pos);
+    char* end = nullptr;
+    const float f = std::strtof(item.c_str(), &end);
+    if (item.empty() || *end || !std::isfinite(f))
+      fail(t, key + ": '" + item + "' is not a number");
+    r.push_back(f);
+    pos = comma + 1;
+  }
+  if (r.size() != n)
+    fail(t, key + ": expected " + std::to_string(n) +
+                (n == 1 ? " number" : " comma-separated numbers") + ", got '" + value + "'");
+  return r;
+}
+
+}  // namespace
+
+const char* parameterTypeName(ParameterType t) {
+  switch (t) {
+    case ParameterType::number:
+      return "number";
+    case ParameterType::integer:
+      return "integer";
+    case ParameterType::direction:
+      return "direction";
+    case ParameterType::boolean:
+      return "boolean";
+  }
+  return "?";
+}
+
+float ParameterValues::number(const std::string& name) const {
+  auto it = values.find(name);
+  if (it == values.end() || it->second.empty())
+    throw std::logic_error("technique parameter '" + name + "' is not declared");
+  return it->second[0];
+}
+glm::vec3 ParameterValues::vec3(const std::string& name) const {
+  auto it = values.find(name);
+  if (it == values.end() || it->second.size() != 3)
+    throw std::logic_error("technique parameter '" + name + "' is not a declared direction");
+  return {it->second[0], it->second[1], it->second[2]};
+}
+bool ParameterValues::given(const std::string& name) const {
+  return std::find(givenNames.begin(), givenNames.end(), name) != givenNames.end();
+}
+
+const std::vector<const Technique*>& registry() { return theRegistry().all; }
+
+const Technique* findTechnique(std::string_view name) {
+  for (const Technique* t : registry())
+    if (t->name == name) return t;
+  return nullptr;
+}
+
+void registerTechnique(Technique technique) {
+  if (technique.name.empty()) throw std::invalid_argument("registerTechnique: empty name");
+  if (findTechnique(technique.name))
+    throw std::invalid_argument("registerTechnique: a technique named '" + technique.name +
+                                "' exists");
+  if (!technique.create)
+    throw std::invalid_argument("registerTechnique: '" + technique.name + "' has no create()");
+  Registry& r = theRegistry();
+  r.own.push_back(std::move(technique));
+  r.all.push_back(&r.own.back());
+}
+
+std::string techniqueNameList() {
+  std::string s;
+  for (const Technique* t : registry()) s += (s.empty() ? "" : ", ") + t->name;
+  return s;
+}
+
+ParameterValues parseParameters(const Technique& t, const std::map<std::string, std::string>& given,
+                                bool withEnvironment) {
+  ParameterValues v;
+  for (const Parameter& p : t.parameters) v.values[p.name] = p.defaultValue;
+  for (const auto& [key, value] : given) {
+    auto it = std::find_if(t.parameters.begin(), t.parameters.end(),
+                           [&](const Parameter& p) { return p.name == key; });
+    if (it == t.parameters.end()) fail(t, key + ": " + t.name + " has no such parameter");
+    const Parameter& p = *it;
+    if (p.use == ParameterUse::withoutEnvironment && withEnvironment)
+      fail(t, key + ": not used with an environment (--env): the environment is the light");
+    if (p.use == ParameterUse::withEnvironment && !withEnvironment)
+      fail(t, key + ": only used with an environment (--env)");
+    std::vector<float> x = parseNumbers(t, key, value, p.type == ParameterType::direction ? 3 : 1);
+    switch (p.type) {
+      case ParameterType::number:
+        if (!(x[0] >= p.min && x[0] <= p.max))
+          fail(t,
+               key + ": must be between " + formatValue({p.min}) + " and " + formatValue({p.max}));
+        break;
+      case ParameterType::integer:
+        if (x[0] != std::floor(x[0]) || !(x[0] >= p.min && x[0] <= p.max))
+          fail(t, key + ": must be an integer in " + rangeText(p));
+        break;
+      case ParameterType::boolean:
+        if (x[0] != 0.0f && x[0] != 1.0f) fail(t, key + ": must be 0 or 1");
+        break;
+      case ParameterType::direction:
+        if (x[0] == 0.0f && x[1] == 0.0f && x[2] == 0.0f)
+          fail(t, key + ": the direction must not be zero");
+        break;
+    }
+    v.values[key] = x;
+    v.givenNames.push_back(key);
+  }
+  return v;
+}
+
+std::string describe(const Technique& t) {
+  std::ostringstream s;
+  s << t.name << "  " << t.description << "\n";
+  if (t.parameters.empty()) s << "    (no parameters)\n";
+  for (const Parameter& p : t.parameters) {
+    s << "    " << p.name << "=" << (p.type == ParameterType::direction ? "x,y,z" : "v") << "  "
+      << parameterTypeName(p.type) << " " << rangeText(p) << ", default "
+      << formatValue(p.defaultValue);
+    if (p.use == ParameterUse::withoutEnvironment) s << ", without --env";
+    if (p.use == ParameterUse::withEnvironment) s << ", with --env";
+    s << ": " << p.description << "\n";
+  }
+  std::string needs;
+  if (t.needs.environment == Needs::Environment::required) needs += "an environment (--env); ";
+  if (t.needs.environment == Needs::Environment::optional)
+    needs += "an environment (--env), optional; ";
+  if (t.needs.tangents) needs += "tangents (generated when absent); ";
+  if (!t.needs.materialTextures.empty()) {
+    needs += "material textures: ";
+    for (size_t i = 0; i < t.needs.materialTextures.size(); ++i)
+      needs += (i ? ", " : "") + t.needs.materialTextures[i];
+    needs += "; ";
+  }
+  if (!needs.empty()) s << "    needs: " << needs.substr(0, needs.size() - 2) << "\n";
+  s << "    GLSL: " << (t.glsl.empty() ? "none" : "yes (tessera techniques --glsl " + t.name + ")")
+    << "\n";
+  return s.str();
+}
+
+}  // namespace tessera::techniques
