@@ -25,7 +25,7 @@ function(tessera_test name)
   endif()
 endfunction()
 
-foreach(dir raster shading scenes glref glref_compare bench install)
+foreach(dir raster shading techniques scenes glref glref_compare bench install)
   # The suites against the OpenGL reference need it built (-DTESSERA_GLREF=ON, the default).
   if(dir MATCHES "^glref" AND NOT TARGET tessera_glref)
     message(STATUS "tessera: tests/${dir} skipped (no OpenGL reference in this build)")

@@ -33,6 +33,7 @@
 #include "tessera/shading/color.h"
 #include "tessera/shading/exactmath.h"
 #include "tessera/shading/sampler.h"
+#include "tessera/techniques/technique.h"
 
 using namespace tessera;
 namespace fs = std::filesystem;
@@ -50,10 +51,13 @@ struct SceneFileError : std::runtime_error {
 
 const char* kUsage = R"(usage: tessera render SCENE [options]
        tessera defaults [--out DIR] [--scenes DIR] [--threads N] [--quiet]
+       tessera techniques [NAME] [--glsl]
 
 SCENE is a .gltf or .glb file, or a scene file (.json) that names a glTF file and any of the
 options below (see docs/scenes.md); options on the command line override the scene file's.
 `defaults` renders every scene file of the built-in default set into DIR (default: out).
+`techniques` lists the shading techniques with their parameters (one, with NAME); --glsl prints
+NAME's GLSL counterpart (vertex and fragment shader) instead.
 
 options:
   --size WxH            output size (default 1280x720)
@@ -68,7 +72,7 @@ options:
   --linear              no sRGB anywhere: 8-bit textures are UNORM data, views write UNORM
   --view NAME           uv, normal, depth, primitive, lod, basecolor, overdraw
   --technique NAME      shading when no view is given (default lit)
-  --param key=value     technique parameter, repeatable (lit: light=x,y,z ambient=a)
+  --param key=value     technique parameter, repeatable (tessera techniques lists them)
   --exposure EV         exposure for PNG output of float images (default 0)
   --env PATH            environment map for the lit technique: background and light. A lat-long
                         image (2:1, HDR/EXR/LDR), a vertical strip (1:6), a horizontal cross
@@ -363,12 +367,16 @@ Options parseRender(const std::vector<std::string>& args) {
       !(*o.settings.camera.zNear < *o.settings.camera.zFar))
     throw UsageError("--near must be less than --far");
   if (o.settings.view == scene::View::shaded) {
-    const auto names = scene::techniqueNames();
-    if (std::find(names.begin(), names.end(), o.settings.technique) == names.end()) {
-      std::string list;
-      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    const techniques::Technique* t = techniques::findTechnique(o.settings.technique);
+    if (!t)
       throw UsageError("--technique: unknown technique '" + o.settings.technique +
-                       "' (available: " + list + ")");
+                       "' (available: " + techniques::techniqueNameList() +
+                       "; tessera techniques describes them)");
+    // Checked here, before the scene loads; SceneRenderer checks again for library users.
+    try {
+      techniques::parseParameters(*t, o.settings.params, !o.env.empty());
+    } catch (const techniques::ParameterError& e) {
+      throw UsageError(std::string("--param ") + e.what());
     }
   }
   if (o.out.empty()) {
@@ -615,6 +623,45 @@ int runDefaults(const std::vector<std::string>& args, const char* argv0) {
   return 0;
 }
 
+int runTechniques(const std::vector<std::string>& args) {
+  std::string name;
+  bool glsl = false;
+  for (const std::string& a : args) {
+    if (a == "--glsl") {
+      glsl = true;
+    } else if (a == "-h" || a == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError("techniques: unknown option '" + a + "'");
+    } else if (!name.empty()) {
+      throw UsageError("techniques: more than one NAME given");
+    } else {
+      name = a;
+    }
+  }
+  if (glsl && name.empty()) throw UsageError("techniques --glsl: which technique? (a NAME)");
+  std::vector<const techniques::Technique*> list = techniques::registry();
+  if (!name.empty()) {
+    const techniques::Technique* t = techniques::findTechnique(name);
+    if (!t)
+      throw UsageError("techniques: unknown technique '" + name +
+                       "' (available: " + techniques::techniqueNameList() + ")");
+    list = {t};
+  }
+  if (glsl) {
+    const techniques::Technique& t = *list[0];
+    if (t.glsl.empty()) throw UsageError("techniques: " + t.name + " has no GLSL counterpart");
+    std::printf("// --- %s: vertex shader ---\n%.*s\n// --- %s: fragment shader ---\n%.*s",
+                t.name.c_str(), int(t.glsl.vertex.size()), t.glsl.vertex.data(), t.name.c_str(),
+                int(t.glsl.fragment.size()), t.glsl.fragment.data());
+    return 0;
+  }
+  for (size_t i = 0; i < list.size(); ++i)
+    std::printf("%s%s", i ? "\n" : "", techniques::describe(*list[i]).c_str());
+  return 0;
+}
+
 int usageError(const std::string& what) {
   std::fprintf(stderr, "tessera: %s\n(tessera --help lists the commands and options)\n",
                what.c_str());
@@ -637,9 +684,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (cmd == "defaults") return runDefaults(args, argv[0]);
+    if (cmd == "techniques") return runTechniques(args);
     if (cmd != "render")
-      throw UsageError(cmd.empty() ? "no command (render, defaults)"
-                                   : "unknown command '" + cmd + "' (render, defaults)");
+      throw UsageError(cmd.empty()
+                           ? "no command (render, defaults, techniques)"
+                           : "unknown command '" + cmd + "' (render, defaults, techniques)");
     const Options o = parseRender(args);
     if (o.help) {
       std::fputs(kUsage, stdout);

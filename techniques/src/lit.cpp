@@ -62,8 +62,7 @@ const Technique& litTechnique() {
     Technique t;
     t.name = "lit";
     t.description =
-        "Lambert under one directional light plus ambient, emissive, glTF normal mapping; "
-        "with --env, image-based metallic-roughness shading and the environment as background";
+        "Lambert and ambient under one light, emissive, normal maps; with --env, image-based light";
     t.parameters = {
         {"light",
          ParameterType::direction,

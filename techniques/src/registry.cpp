@@ -181,30 +181,32 @@ ParameterValues parseParameters(const Technique& t, const std::map<std::string, 
 
 std::string describe(const Technique& t) {
   std::ostringstream s;
-  s << t.name << "  " << t.description << "\n";
-  if (t.parameters.empty()) s << "    (no parameters)\n";
-  for (const Parameter& p : t.parameters) {
-    s << "    " << p.name << "=" << (p.type == ParameterType::direction ? "x,y,z" : "v") << "  "
-      << parameterTypeName(p.type) << " " << rangeText(p) << ", default "
+  s << t.name << "\n  " << t.description << "\n";
+  if (t.parameters.empty()) s << "  parameters: none\n";
+  for (size_t i = 0; i < t.parameters.size(); ++i) {
+    const Parameter& p = t.parameters[i];
+    if (i == 0) s << "  parameters:\n";
+    std::string lhs = "    " + p.name + "=" + (p.type == ParameterType::direction ? "x,y,z" : "v");
+    if (lhs.size() < 20) lhs.resize(20, ' ');
+    s << lhs << parameterTypeName(p.type) << " " << rangeText(p) << ", default "
       << formatValue(p.defaultValue);
-    if (p.use == ParameterUse::withoutEnvironment) s << ", without --env";
-    if (p.use == ParameterUse::withEnvironment) s << ", with --env";
-    s << ": " << p.description << "\n";
+    if (p.use == ParameterUse::withoutEnvironment) s << "; only without --env";
+    if (p.use == ParameterUse::withEnvironment) s << "; only with --env";
+    s << "\n" << std::string(20, ' ') << p.description << "\n";
   }
   std::string needs;
   if (t.needs.environment == Needs::Environment::required) needs += "an environment (--env); ";
   if (t.needs.environment == Needs::Environment::optional)
     needs += "an environment (--env), optional; ";
-  if (t.needs.tangents) needs += "tangents (generated when absent); ";
+  if (t.needs.tangents) needs += "tangents (MikkTSpace when the file has none); ";
   if (!t.needs.materialTextures.empty()) {
-    needs += "material textures: ";
+    needs += "material textures ";
     for (size_t i = 0; i < t.needs.materialTextures.size(); ++i)
       needs += (i ? ", " : "") + t.needs.materialTextures[i];
     needs += "; ";
   }
-  if (!needs.empty()) s << "    needs: " << needs.substr(0, needs.size() - 2) << "\n";
-  s << "    GLSL: " << (t.glsl.empty() ? "none" : "yes (tessera techniques --glsl " + t.name + ")")
-    << "\n";
+  if (!needs.empty()) s << "  needs: " << needs.substr(0, needs.size() - 2) << "\n";
+  s << "  GLSL: " << (t.glsl.empty() ? "none" : "tessera techniques " + t.name + " --glsl") << "\n";
   return s.str();
 }
 

@@ -1,8 +1,16 @@
 #include "tessera/techniques/shaderlib.h"
 
 #include "tessera/raster/pipeline.h"
+#include "tessera/techniques/technique.h"
 
 namespace tessera::techniques {
+
+namespace glsl {
+extern const char background_vert[];
+extern const char background_frag[];
+}  // namespace glsl
+
+GlslSource backgroundGlsl() { return {glsl::background_vert, glsl::background_frag}; }
 
 BackgroundVS backgroundFor(const FrameInputs& frame) {
   // The view matrix is a rotation and a translation: its transpose takes view directions to world

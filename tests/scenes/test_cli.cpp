@@ -124,7 +124,11 @@ TEST(cli, BadArgumentsExit2WithAMessageAndNoFile) {
       {{"render", kBox, "-o", out, "--near", "2", "--far", "1"}, "--near"},
       {{"render", kBox, "-o", dir / "out.jpg"}, "unsupported extension"},
       {{"render", kBox, "-o", out, "--technique", "raytrace"}, "raytrace"},
-      {{"render", kBox, "-o", out, "--param", "roughness=1"}, "roughness"},
+      {{"render", kBox, "-o", out, "--param", "roughness=1"}, "lit's parameters: light"},
+      {{"render", kBox, "-o", out, "--param", "ambient=1.5"}, "ambient: must be between 0 and 1"},
+      {{"render", kBox, "-o", out, "--param", "light=0,0,0"}, "must not be zero"},
+      {{"techniques", "raytrace"}, "unknown technique 'raytrace' (available: lit"},
+      {{"techniques", "--glsl"}, "which technique"},
       {{"render", kBox, "-o", out, "--camera", "3"}, "--camera 3"},  // BoxTextured has none
       // --env: a malformed argument (not one name or six), and parameters that do not apply.
       {{"render", kBox, "-o", out, "--env", "a.hdr,b.hdr,c.hdr,d.hdr,e.hdr"}, "got 5 names"},
@@ -146,6 +150,22 @@ TEST(cli, BadArgumentsExit2WithAMessageAndNoFile) {
     EXPECT_TRUE(r.out.empty()) << line;
     EXPECT_TRUE(dir.files().empty()) << line << ": left a file behind";
   }
+}
+
+// `tessera techniques`: every registered technique with its parameters, and the GLSL twin.
+TEST(cli, TechniquesListsTechniquesAndPrintsTheirGlsl) {
+  const Result list = runTessera({"techniques"});
+  EXPECT_EQ(list.status, 0) << list.err;
+  EXPECT_CONTAINS(list.out, "lit\n");
+  EXPECT_CONTAINS(list.out, "light=x,y,z");
+  EXPECT_CONTAINS(list.out, "default -0.4,0.6,0.7");
+  EXPECT_CONTAINS(list.out, "ambient=v");
+  EXPECT_CONTAINS(list.out, "number 0..1, default 0.15");
+  const Result glsl = runTessera({"techniques", "lit", "--glsl"});
+  EXPECT_EQ(glsl.status, 0) << glsl.err;
+  EXPECT_CONTAINS(glsl.out, "#version 330 core");
+  EXPECT_CONTAINS(glsl.out, "vec3 perturbNormal(");  // shaderlib.glsl, included
+  EXPECT_CONTAINS(glsl.out, "fragColor = vec4(c + e, alpha);");
 }
 
 TEST(cli, MissingAndCorruptFilesExit1NamingTheFile) {

@@ -3,6 +3,10 @@
 #include <map>
 #include <stdexcept>
 
+#include "tessera/scenes/environment.h"
+#include "tessera/techniques/shaderlib.h"
+#include "tessera/techniques/technique.h"
+
 namespace tessera::glref {
 namespace {
 
@@ -76,7 +80,97 @@ GLenum glWrap(AddressMode a) {
   }
 }
 
+SamplerDesc samplerDesc(const Sampler& s) {
+  SamplerDesc d;
+  d.magFilter = s.magFilter == Filter::nearest ? GL_NEAREST : GL_LINEAR;
+  d.minFilter = glFilter(s.minFilter, s.mipmapMode);
+  d.wrapS = glWrap(s.addressModeU);
+  d.wrapT = glWrap(s.addressModeV);
+  // LOD bias and range stay GL's defaults: glTF samplers have none, and the views compared so far
+  // (basecolor) leave them so.
+  return d;
+}
+
+GLenum glCompare(CompareOp op) {
+  switch (op) {
+    case CompareOp::never:
+      return GL_NEVER;
+    case CompareOp::less:
+      return GL_LESS;
+    case CompareOp::equal:
+      return GL_EQUAL;
+    case CompareOp::lessOrEqual:
+      return GL_LEQUAL;
+    case CompareOp::greater:
+      return GL_GREATER;
+    case CompareOp::notEqual:
+      return GL_NOTEQUAL;
+    case CompareOp::greaterOrEqual:
+      return GL_GEQUAL;
+    default:
+      return GL_ALWAYS;
+  }
+}
+
+GLenum glBlendFactor(BlendFactor f) {
+  switch (f) {
+    case BlendFactor::zero:
+      return GL_ZERO;
+    case BlendFactor::one:
+      return GL_ONE;
+    case BlendFactor::srcAlpha:
+      return GL_SRC_ALPHA;
+    case BlendFactor::oneMinusSrcAlpha:
+      return GL_ONE_MINUS_SRC_ALPHA;
+    default:
+      throw std::invalid_argument("SceneGL: a blend factor the lit scenes do not use");
+  }
+}
+
+/// The GL state of a tessera PipelineState (the parts scene draws set).
+DrawState drawState(const PipelineState& st) {
+  DrawState d;
+  d.depthTest = st.depth.testEnable;
+  d.depthWrite = st.depth.writeEnable;
+  d.depthFunc = glCompare(st.depth.compareOp);
+  d.cull = st.raster.cullMode != CullMode::none;
+  d.cullFace = st.raster.cullMode == CullMode::front ? GL_FRONT : GL_BACK;
+  d.frontFace = st.raster.frontFace == FrontFace::clockwise ? GL_CW : GL_CCW;
+  d.blend = st.blend.enable;
+  if (d.blend) {
+    d.srcRGB = glBlendFactor(st.blend.srcColorFactor);
+    d.dstRGB = glBlendFactor(st.blend.dstColorFactor);
+    d.srcAlpha = glBlendFactor(st.blend.srcAlphaFactor);
+    d.dstAlpha = glBlendFactor(st.blend.dstAlphaFactor);
+  }
+  return d;
+}
+
 }  // namespace
+
+/// The shaded view with the lit technique: its GLSL twin (lit.vert, lit.frag) on the surfaces
+/// that tessera's own SceneRenderer prepared, so both draw the same vertices and texels.
+struct SceneGL::Lit {
+  std::unique_ptr<scene::SceneRenderer> renderer;
+  unsigned program = 0, background = 0, backgroundMesh = 0;
+  struct Draw {
+    const techniques::Surface* surface;
+    unsigned mesh;
+    unsigned textures[5] = {};  // base, normal, emissive, metallicRoughness, occlusion
+    DrawState state;
+  };
+  std::vector<Draw> draws;
+  size_t opaqueDraws = 0;
+  std::map<std::pair<const Texture2D*, int>, unsigned> textures;
+  unsigned radiance = 0, irradiance = 0;
+  glm::vec3 toLight{0.0f};
+  float ambient = 0.0f;
+  techniques::BackgroundVS backgroundDirs{};
+  const scene::Environment* env = nullptr;
+  glm::vec4 clear{0.0f};
+  glm::vec3 eye{0.0f}, towardsViewer{0.0f};
+  bool orthographic = false;
+};
 
 struct SceneGL::Impl {
   Context& gl;
@@ -93,12 +187,19 @@ struct SceneGL::Impl {
   std::vector<Draw> draws;
   std::vector<unsigned> meshes, textures;
   uint64_t triangles = 0;
+  unsigned uploadTexture(const Texture2D& t, const Sampler& s,
+                         std::map<std::pair<const Texture2D*, int>, unsigned>& cache);
+  unsigned uploadCube(const TextureCube& c);
 };
 
 SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSettings& settingsIn)
     : impl_(new Impl{gl, settingsIn, 0, 0, {}, {}, {}, 0}) {
   Impl& m = *impl_;
   m.settings.convention = Convention::gl;
+  if (m.settings.view == scene::View::shaded) {
+    initLit(gl, sc);
+    return;
+  }
   const char* fs = nullptr;
   switch (m.settings.view) {
     case scene::View::basecolor:
@@ -195,8 +296,215 @@ SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSetting
   }
 }
 
+unsigned SceneGL::Impl::uploadTexture(const Texture2D& t, const Sampler& s,
+                                      std::map<std::pair<const Texture2D*, int>, unsigned>& cache) {
+  const int key = int(s.magFilter) | int(s.minFilter) << 2 | int(s.mipmapMode) << 4 |
+                  int(s.addressModeU) << 6 | int(s.addressModeV) << 9;
+  auto it = cache.find({&t, key});
+  if (it != cache.end()) return it->second;
+  std::vector<TextureLevel> levels;
+  const bool bytes = isByteFormat(t.format());
+  for (int l = 0; l < t.levels(); ++l)
+    levels.push_back({t.width(l), t.height(l),
+                      bytes ? static_cast<const void*>(t.bytes() + t.level(l).offset)
+                            : static_cast<const void*>(t.floats() + t.level(l).offset)});
+  const GLenum format = !bytes ? GL_RGBA32F : (t.srgb() ? GL_SRGB8_ALPHA8 : GL_RGBA8);
+  const unsigned tex = gl.texture2D(levels, format, samplerDesc(s));
+  textures.push_back(tex);
+  return cache.emplace(std::make_pair(&t, key), tex).first->second;
+}
+
+unsigned SceneGL::Impl::uploadCube(const TextureCube& c) {
+  if (isByteFormat(c.format()))
+    throw std::invalid_argument("SceneGL: the environment cubes are float textures");
+  std::vector<std::vector<TextureLevel>> faces(6);
+  for (int f = 0; f < 6; ++f)
+    for (int l = 0; l < c.levels(); ++l)
+      faces[size_t(f)].push_back(
+          {c.size(l), c.size(l), c.face(f).floats() + c.face(f).level(l).offset});
+  SamplerDesc d;  // trilinear, seamless: CubeSampler's defaults
+  const unsigned tex = gl.textureCube(faces, GL_RGBA32F, d);
+  textures.push_back(tex);
+  return tex;
+}
+
+void SceneGL::initLit(Context& gl, const scene::Scene& sc) {
+  Impl& m = *impl_;
+  if (m.settings.technique != "lit")
+    throw std::invalid_argument("SceneGL: no GL counterpart for technique " + m.settings.technique);
+  lit_ = std::make_unique<Lit>();
+  Lit& L = *lit_;
+  L.renderer = std::make_unique<scene::SceneRenderer>(sc, m.settings);
+  L.clear = L.renderer->clearColor();
+  const techniques::Technique& t = *techniques::findTechnique("lit");
+  m.program = gl.program(std::string(t.glsl.vertex), std::string(t.glsl.fragment));
+  m.framebuffer = gl.framebuffer(m.settings.width, m.settings.height, ColorFormat::rgba32f, true);
+  const scene::ResolvedCamera& cam = L.renderer->camera();
+  const glm::mat3 toWorld = glm::transpose(glm::mat3(cam.view));
+  L.env = m.settings.environment.get();
+  const techniques::ParameterValues values =
+      techniques::parseParameters(t, m.settings.params, L.env != nullptr);
+  L.toLight = glm::normalize(toWorld * values.vec3("light"));
+  L.ambient = values.number("ambient");
+  L.eye = cam.eye;
+  L.orthographic = cam.orthographic;
+  L.towardsViewer = glm::normalize(toWorld * glm::vec3(0.0f, 0.0f, 1.0f));
+  if (L.env) {
+    L.radiance = m.uploadCube(L.env->radiance);
+    L.irradiance = m.uploadCube(L.env->irradiance);
+    const techniques::GlslSource bg = techniques::backgroundGlsl();
+    L.background = gl.program(std::string(bg.vertex), std::string(bg.fragment));
+    techniques::FrameInputs frame;
+    frame.view = cam.view;
+    frame.projection = cam.projection;
+    frame.orthographic = cam.orthographic;
+    frame.convention = Convention::gl;
+    L.backgroundDirs = techniques::backgroundFor(frame);
+    const float dummy[3] = {0, 0, 0};
+    MeshDesc md;
+    md.vertices = dummy;
+    md.vertexBytes = sizeof dummy;
+    md.strideBytes = sizeof(float);
+    md.attributes = {{0, 1, 0}};
+    md.vertexCount = 3;
+    L.backgroundMesh = gl.mesh(md);
+    m.meshes.push_back(L.backgroundMesh);
+  }
+  for (const scene::SceneRenderer::PreparedDraw& pd : L.renderer->preparedDraws()) {
+    const techniques::Surface& s = *pd.surface;
+    const techniques::VertexInputs& v = s.vertices;
+    // position, normal, tangent, texcoord0, texcoord1, color, with glTF's defaults.
+    std::vector<float> data;
+    data.reserve(v.positions.size() * 18);
+    for (uint32_t i = 0; i < v.positions.size(); ++i) {
+      const glm::vec3 p = v.positions[i];
+      const glm::vec3 n = i < v.normals.size() ? v.normals[i] : glm::vec3(0.0f);
+      const glm::vec4 tg =
+          i < v.tangents.size() && i < v.normals.size() ? v.tangents[i] : glm::vec4(0.0f);
+      const glm::vec2 t0 = techniques::texcoordOf(v, 0, i), t1 = techniques::texcoordOf(v, 1, i);
+      const glm::vec4 c = techniques::colorOf(v, i);
+      data.insert(data.end(), {p.x, p.y, p.z, n.x, n.y, n.z, tg.x, tg.y, tg.z, tg.w, t0.x, t0.y,
+                               t1.x, t1.y, c.x, c.y, c.z, c.w});
+    }
+    MeshDesc md;
+    md.vertices = data.data();
+    md.vertexBytes = data.size() * sizeof(float);
+    md.strideBytes = 18 * sizeof(float);
+    md.attributes = {{0, 3, 0},
+                     {1, 3, 3 * sizeof(float)},
+                     {2, 4, 6 * sizeof(float)},
+                     {3, 2, 10 * sizeof(float)},
+                     {4, 2, 12 * sizeof(float)},
+                     {5, 4, 14 * sizeof(float)}};
+    md.indices = pd.indices.data();
+    md.indexCount = pd.indices.size();
+    Lit::Draw d;
+    d.surface = &s;
+    d.mesh = gl.mesh(md);
+    m.meshes.push_back(d.mesh);
+    const techniques::Material& mt = s.material;
+    const techniques::MaterialTexture* bound[5] = {&mt.baseColor, &mt.normal, &mt.emissive,
+                                                   &mt.metallicRoughness, &mt.occlusion};
+    for (int k = 0; k < 5; ++k)
+      if (*bound[k])
+        d.textures[k] = m.uploadTexture(*bound[k]->map.image, bound[k]->map.sampler, L.textures);
+    d.state = drawState(*pd.state);
+    if (mt.alphaMode != techniques::AlphaMode::blend) L.opaqueDraws = L.draws.size() + 1;
+    L.draws.push_back(d);
+    m.triangles += pd.indices.size() / 3;
+  }
+}
+
+void SceneGL::renderLit() {
+  Impl& m = *impl_;
+  Lit& L = *lit_;
+  Context& gl = m.gl;
+  const unsigned p = m.program;
+  gl.clear(m.framebuffer, &L.clear[0], 1.0f);
+  auto set3 = [&](const char* name, const glm::vec3& v) {
+    if (gl.hasUniform(p, name)) gl.setUniformVec3(p, name, &v[0]);
+  };
+  auto set1 = [&](const char* name, float v) {
+    if (gl.hasUniform(p, name)) gl.setUniform(p, name, v);
+  };
+  auto seti = [&](const char* name, int v) {
+    if (gl.hasUniform(p, name)) gl.setUniform(p, name, v);
+  };
+  set3("toLight", L.toLight);
+  set1("ambient", L.ambient);
+  seti("imageBased", L.env ? 1 : 0);
+  if (L.env) {
+    set1("maxLevel", float(L.env->radiance.levels() - 1));
+    set3("eye", L.eye);
+    seti("orthographic", L.orthographic ? 1 : 0);
+    set3("towardsViewer", L.towardsViewer);
+  }
+  static const char* samplers[5] = {"baseColorTexture", "normalTexture", "emissiveTexture",
+                                    "metallicRoughnessTexture", "occlusionTexture"};
+  static const char* has[5] = {"hasBaseColorTexture", "hasNormalTexture", "hasEmissiveTexture",
+                               "hasMetallicRoughnessTexture", "hasOcclusionTexture"};
+  static const char* coords[5] = {"baseColorCoords", "normalCoords", "emissiveCoords",
+                                  "metallicRoughnessCoords", "occlusionCoords"};
+  auto drawBackground = [&] {
+    const unsigned b = L.background;
+    gl.setUniformVec3(b, "dirs[0]", &L.backgroundDirs.dirs[0][0]);
+    gl.setUniformVec3(b, "dirs[1]", &L.backgroundDirs.dirs[1][0]);
+    gl.setUniformVec3(b, "dirs[2]", &L.backgroundDirs.dirs[2][0]);
+    gl.bindTexture(5, L.radiance, true);
+    gl.setUniform(b, "environment", 5);
+    DrawState st;
+    st.depthTest = true;
+    st.depthWrite = false;
+    st.depthFunc = GL_LEQUAL;
+    gl.draw(m.framebuffer, b, L.backgroundMesh, st);
+  };
+  for (size_t k = 0; k < L.draws.size(); ++k) {
+    if (L.env && k == L.opaqueDraws) drawBackground();
+    const Lit::Draw& d = L.draws[k];
+    const techniques::Surface& s = *d.surface;
+    const techniques::Material& mt = s.material;
+    gl.setUniformMat4(p, "mvp", &s.mvp[0][0]);
+    if (gl.hasUniform(p, "world")) gl.setUniformMat4(p, "world", &s.world[0][0]);
+    if (gl.hasUniform(p, "model")) gl.setUniformMat3(p, "model", &s.model[0][0]);
+    if (gl.hasUniform(p, "normalMatrix"))
+      gl.setUniformMat3(p, "normalMatrix", &s.normalMatrix[0][0]);
+    const techniques::MaterialTexture* bound[5] = {&mt.baseColor, &mt.normal, &mt.emissive,
+                                                   &mt.metallicRoughness, &mt.occlusion};
+    for (int t = 0; t < 5; ++t) {
+      seti(has[t], d.textures[t] ? 1 : 0);
+      gl.bindTexture(unsigned(t), d.textures[t]);
+      seti(samplers[t], t);
+      const std::string c = coords[t];
+      if (gl.hasUniform(p, (c + ".transform").c_str()))
+        gl.setUniformMat3(p, (c + ".transform").c_str(), &bound[t]->uvTransform[0][0]);
+      seti((c + ".set").c_str(), bound[t]->set);
+    }
+    if (gl.hasUniform(p, "baseColorFactor"))
+      gl.setUniform(p, "baseColorFactor", &mt.baseColorFactor[0]);
+    set1("normalScale", mt.normalScale);
+    set3("emissiveFactor", mt.emissiveFactor);
+    set1("metallicFactor", mt.metallic);
+    set1("roughnessFactor", mt.roughness);
+    set1("occlusionStrength", mt.occlusionStrength);
+    seti("occlusionInMetallicRoughness", mt.occlusionInMetallicRoughness ? 1 : 0);
+    seti("alphaMode", int(mt.alphaMode));
+    set1("alphaCutoff", mt.alphaCutoff);
+    // The cube samplers get units of their own even when unused: two sampler types on one unit
+    // make the draw invalid.
+    seti("radiance", 5);
+    seti("irradiance", 6);
+    if (L.env) {
+      gl.bindTexture(5, L.radiance, true);
+      gl.bindTexture(6, L.irradiance, true);
+    }
+    gl.draw(m.framebuffer, p, d.mesh, d.state);
+  }
+  if (L.env && L.opaqueDraws == L.draws.size()) drawBackground();
+}
+
 SceneGL::~SceneGL() {
   Impl& m = *impl_;
+  if (lit_ && lit_->background) m.gl.releaseProgram(lit_->background);
   for (unsigned mesh : m.meshes) m.gl.releaseMesh(mesh);
   for (unsigned t : m.textures) m.gl.releaseTexture(t);
   if (m.program) m.gl.releaseProgram(m.program);
@@ -204,6 +512,7 @@ SceneGL::~SceneGL() {
 }
 
 void SceneGL::render() {
+  if (lit_) return renderLit();
   Impl& m = *impl_;
   const float black[4] = {0.0f, 0.0f, 0.0f,
                           m.settings.view == scene::View::primitive ? 0.0f : 1.0f};
@@ -224,7 +533,14 @@ void SceneGL::render() {
   }
 }
 
-std::vector<uint8_t> SceneGL::read() { return impl_->gl.readRGBA8(impl_->framebuffer); }
+std::vector<uint8_t> SceneGL::read() {
+  if (lit_) throw std::invalid_argument("SceneGL: the shaded view is float: use readFloat()");
+  return impl_->gl.readRGBA8(impl_->framebuffer);
+}
+std::vector<float> SceneGL::readFloat() {
+  if (!lit_) throw std::invalid_argument("SceneGL: readFloat() is for the shaded view");
+  return impl_->gl.readRGBA32F(impl_->framebuffer);
+}
 uint64_t SceneGL::triangleCount() const { return impl_->triangles; }
 
 }  // namespace tessera::glref

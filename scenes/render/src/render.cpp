@@ -502,14 +502,26 @@ Format SceneRenderer::targetFormat() const {
 }
 
 const ResolvedCamera& SceneRenderer::camera() const { return impl_->camera; }
+
+std::vector<SceneRenderer::PreparedDraw> SceneRenderer::preparedDraws() const {
+  const Impl& m = *impl_;
+  std::vector<PreparedDraw> r;
+  for (size_t i : m.order) r.push_back({&m.draws[i].surface, &m.states[i], m.draws[i].prim->indices});
+  return r;
+}
+
+glm::vec4 SceneRenderer::clearColor() const {
+  const View view = impl_->settings.view;
+  if (view == View::primitive || view == View::overdraw) return glm::vec4(0.0f);
+  return view == View::shaded ? glm::vec4(0.05f, 0.05f, 0.06f, 1.0f) : glm::vec4(0, 0, 0, 1);
+}
 uint64_t SceneRenderer::triangleCount() const { return impl_->triangles; }
 
 DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
                                 const Progress& progress) const {
   const Impl& m = *impl_;
   const View view = m.settings.view;
-  color.clear(view == View::shaded ? glm::vec4(0.05f, 0.05f, 0.06f, 1.0f) : glm::vec4(0, 0, 0, 1));
-  if (view == View::primitive || view == View::overdraw) color.clear(glm::vec4(0.0f));
+  color.clear(clearColor());
   depth.clear(1.0f);
   Framebuffer fb{&color, &depth};
   DrawStats total;

@@ -84,6 +84,10 @@ struct BackgroundFS {
 /// through the points on the near plane that unproject there (perspective), or the view direction
 /// (orthographic), in world space.
 BackgroundVS backgroundFor(const FrameInputs& frame);
+/// The GLSL twin of BackgroundVS and BackgroundFS (background.vert, background.frag: uniforms
+/// `vec3 dirs[3]` and `samplerCube environment`).
+struct GlslSource;
+GlslSource backgroundGlsl();
 /// Draws the environment behind what the framebuffer holds (see above).
 DrawStats drawEnvironmentBackground(const Framebuffer& fb, const FrameInputs& frame,
                                     const samplerCube& environment);

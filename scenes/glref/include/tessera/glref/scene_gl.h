@@ -16,20 +16,29 @@ namespace tessera::glref {
 
 class SceneGL {
  public:
-  /// Supported views: basecolor, uv, primitive, depth. `settings.convention` is ignored (always
-  /// GL); the camera is resolved as tessera resolves it. Throws std::invalid_argument for other
-  /// views.
+  /// Supported views: basecolor, uv, primitive, depth, and the shaded view with the lit technique
+  /// (its GLSL twin, techniques/lit.frag, with or without an environment; RGBA32F). The shaded
+  /// view draws the surfaces a tessera SceneRenderer prepares (computed normals and tangents,
+  /// decoded textures uploaded level by level). `settings.convention` is ignored (always GL); the
+  /// camera is resolved as tessera resolves it. Throws std::invalid_argument for other views and
+  /// techniques.
   SceneGL(Context& gl, const scene::Scene& scene, const scene::RenderSettings& settings);
   ~SceneGL();
   /// Clears and draws the whole scene (no read-back, no glFinish).
   void render();
   /// The frame's colour, RGBA8 (basecolor: sRGB-encoded unless settings.linear), top row first.
   std::vector<uint8_t> read();
+  /// The shaded view's colour, RGBA32F (linear), top row first.
+  std::vector<float> readFloat();
   uint64_t triangleCount() const;
 
  private:
   struct Impl;
+  struct Lit;
   std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Lit> lit_;
+  void initLit(Context& gl, const scene::Scene& scene);
+  void renderLit();
 };
 
 }  // namespace tessera::glref

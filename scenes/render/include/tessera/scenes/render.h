@@ -33,6 +33,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,7 @@
 #include "tessera/scenes/scene.h"
 #include "tessera/shading/sampler.h"
 #include "tessera/shading/texture.h"
+#include "tessera/techniques/surface.h"
 
 namespace tessera::scene {
 
@@ -102,6 +104,19 @@ class SceneRenderer {
 
   /// Called after each draw of a frame with (draws done, draws in the frame).
   using Progress = std::function<void(size_t done, size_t total)>;
+
+  /// One draw as the renderer prepared it, for a second renderer of the same frame (the GL
+  /// reference): the surface (computed normals and tangents included, textures decoded), its
+  /// pipeline state and its triangle list.
+  struct PreparedDraw {
+    const techniques::Surface* surface;
+    const PipelineState* state;
+    std::span<const uint32_t> indices;
+  };
+  /// Every draw in the order render() issues them (opaque and mask, then blend).
+  std::vector<PreparedDraw> preparedDraws() const;
+  /// The frame's clear colour (linear).
+  glm::vec4 clearColor() const;
 
   /// Renders one frame into targets of the settings' size: clear, then every draw.
   DrawStats render(ColorTarget& color, DepthTarget& depth, const Progress& progress = {}) const;

@@ -1,0 +1,9 @@
+# The technique library: the registry and each technique's functors on single pixels (shadePixel)
+# against hand-worked values, and each technique against its GLSL twin on Mesa llvmpipe.
+tessera_test(test_techniques test_lit.cpp)
+target_link_libraries(test_techniques PRIVATE tessera_techniques)
+
+if(TARGET tessera_glscene)
+  tessera_test(test_techniques_llvmpipe test_lit_llvmpipe.cpp)
+  target_link_libraries(test_techniques_llvmpipe PRIVATE tessera_glscene)
+endif()
