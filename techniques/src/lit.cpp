@@ -20,7 +20,7 @@ class LitProgram final : public Program {
     // The view matrix is a rotation and a translation: its transpose takes view directions to
     // world space.
     const glm::mat3 toWorld = glm::transpose(glm::mat3(frame.view));
-    light_.toLight = glm::normalize(toWorld * values.vec3("light"));
+    light_.toLight = worldDirection(frame, values.vec3("light"));
     light_.ambient = values.number("ambient");
     if (frame.environment) {
       image_.radiance = {frame.environment.radiance, {}};

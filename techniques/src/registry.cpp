@@ -10,13 +10,14 @@ namespace tessera::techniques {
 
 // The built-in techniques, one file each (src/<name>.cpp).
 const Technique& litTechnique();
+const Technique& toonTechnique();
 
 namespace {
 
 struct Registry {
   std::deque<Technique> own;  // registered by users (stable addresses)
   std::vector<const Technique*> all;
-  Registry() { all = {&litTechnique()}; }
+  Registry() { all = {&litTechnique(), &toonTechnique()}; }
 };
 Registry& theRegistry() {
   static Registry r;
@@ -177,6 +178,12 @@ ParameterValues parseParameters(const Technique& t, const std::map<std::string, 
     v.givenNames.push_back(key);
   }
   return v;
+}
+
+glm::vec3 worldDirection(const FrameInputs& frame, glm::vec3 viewDirection) {
+  // The view matrix is a rotation and a translation: its transpose takes view directions to
+  // world space.
+  return glm::normalize(glm::transpose(glm::mat3(frame.view)) * viewDirection);
 }
 
 std::string describe(const Technique& t) {

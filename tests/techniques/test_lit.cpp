@@ -90,7 +90,8 @@ TEST(Techniques, RegisterRejectsDuplicatesAndAddsNewOnes) {
   mine.name = "test-only";
   registerTechnique(mine);
   EXPECT_NE(findTechnique("test-only"), nullptr);
-  EXPECT_NE(techniqueNameList().find("lit, test-only"), std::string::npos);
+  EXPECT_EQ(registry().back()->name, "test-only");  // after the built-in ones
+  EXPECT_NE(techniqueNameList().find(", test-only"), std::string::npos);
 }
 
 // Lambert plus ambient: base * (a + (1 - a) * max(n.l, 0)) + emissive, by hand.

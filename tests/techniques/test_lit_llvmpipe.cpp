@@ -32,8 +32,8 @@ struct Agreement {
   double fraction4() const { return double(within4) / double(pixels); }
 };
 
-/// Renders `rs` with tessera and with lit.frag on llvmpipe and compares the linear RGBA32F
-/// results, every pixel (clamped to 0..1 first, as an 8-bit display would see them; the
+/// Renders `rs` with tessera and with the technique's GLSL on llvmpipe and compares the linear
+/// RGBA32F results, every pixel (clamped to 0..1 first, as an 8-bit display would see them; the
 /// environment's HDR values above 1 compare as 1).
 Agreement compareLit(glref::Context& gl, const Scene& s, RenderSettings rs, const char* what) {
   rs.convention = Convention::gl;
@@ -61,10 +61,10 @@ Agreement compareLit(glref::Context& gl, const Scene& s, RenderSettings rs, cons
     }
   a.meanDiff /= double(a.pixels);
   std::printf(
-      "lit vs lit.frag on llvmpipe, %s (%dx%d): %.4f%% of pixels within 1/255, %.4f%% within "
+      "%s vs its GLSL on llvmpipe, %s (%dx%d): %.4f%% of pixels within 1/255, %.4f%% within "
       "4/255, mean difference %.2e, largest %.4f (%.1f/255) at (%d, %d)\n",
-      what, rs.width, rs.height, 100.0 * a.fraction1(), 100.0 * a.fraction4(), a.meanDiff,
-      a.maxDiff, a.maxDiff * 255.0f, worstX, worstY);
+      rs.technique.c_str(), what, rs.width, rs.height, 100.0 * a.fraction1(), 100.0 * a.fraction4(),
+      a.meanDiff, a.maxDiff, a.maxDiff * 255.0f, worstX, worstY);
   return a;
 }
 
@@ -111,4 +111,20 @@ TEST(LitLlvmpipe, FlightHelmetWithAlphaBlendingAndTheImageBasedLight) {
   const Agreement b = compareLit(*gl, helmet, rs, "FlightHelmet, venice_sunset environment");
   EXPECT_GE(b.fraction1(), 0.99);
   EXPECT_GE(b.fraction4(), 0.999);
+}
+
+// The worked example of docs/techniques.md: its GLSL (toon.frag with lit.vert) driven by the same
+// generic protocol (parameters as uniforms of their names).
+TEST(ToonLlvmpipe, BandsMatchTheGlsl) {
+  GL_OR_SKIP(gl);
+  RenderSettings rs;
+  rs.width = 480;
+  rs.height = 360;
+  rs.technique = "toon";
+  rs.params = {{"bands", "4"}};
+  const Scene s = loadGltf(kAssets + "/models/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
+  const Agreement a = compareLit(*gl, s, rs, "NormalTangentMirrorTest, bands=4");
+  // Where n.l lies within rounding of a band's edge the two land in neighbouring bands: those
+  // pixels differ by a whole band, so the bound is on how many there are.
+  EXPECT_GE(a.fraction1(), 0.99);
 }

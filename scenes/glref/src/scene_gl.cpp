@@ -163,8 +163,13 @@ struct SceneGL::Lit {
   size_t opaqueDraws = 0;
   std::map<std::pair<const Texture2D*, int>, unsigned> textures;
   unsigned radiance = 0, irradiance = 0;
-  glm::vec3 toLight{0.0f};
-  float ambient = 0.0f;
+  // Each parameter as a uniform of its name (technique.h's GlslSource protocol).
+  struct Uniform {
+    std::string name;
+    techniques::ParameterType type;
+    glm::vec3 value;
+  };
+  std::vector<Uniform> parameters;
   techniques::BackgroundVS backgroundDirs{};
   const scene::Environment* env = nullptr;
   glm::vec4 clear{0.0f};
@@ -330,13 +335,15 @@ unsigned SceneGL::Impl::uploadCube(const TextureCube& c) {
 
 void SceneGL::initLit(Context& gl, const scene::Scene& sc) {
   Impl& m = *impl_;
-  if (m.settings.technique != "lit")
-    throw std::invalid_argument("SceneGL: no GL counterpart for technique " + m.settings.technique);
+  const techniques::Technique* tech = techniques::findTechnique(m.settings.technique);
+  if (!tech || tech->glsl.empty())
+    throw std::invalid_argument("SceneGL: technique '" + m.settings.technique +
+                                "' has no GLSL counterpart");
   lit_ = std::make_unique<Lit>();
   Lit& L = *lit_;
   L.renderer = std::make_unique<scene::SceneRenderer>(sc, m.settings);
   L.clear = L.renderer->clearColor();
-  const techniques::Technique& t = *techniques::findTechnique("lit");
+  const techniques::Technique& t = *tech;
   m.program = gl.program(std::string(t.glsl.vertex), std::string(t.glsl.fragment));
   m.framebuffer = gl.framebuffer(m.settings.width, m.settings.height, ColorFormat::rgba32f, true);
   const scene::ResolvedCamera& cam = L.renderer->camera();
@@ -344,8 +351,18 @@ void SceneGL::initLit(Context& gl, const scene::Scene& sc) {
   L.env = m.settings.environment.get();
   const techniques::ParameterValues values =
       techniques::parseParameters(t, m.settings.params, L.env != nullptr);
-  L.toLight = glm::normalize(toWorld * values.vec3("light"));
-  L.ambient = values.number("ambient");
+  techniques::FrameInputs viewOnly;
+  viewOnly.view = cam.view;
+  for (const techniques::Parameter& p : t.parameters) {
+    Lit::Uniform u{p.name, p.type, glm::vec3(0.0f)};
+    if (p.use == techniques::ParameterUse::withoutEnvironment && L.env) continue;
+    if (p.use == techniques::ParameterUse::withEnvironment && !L.env) continue;
+    if (p.type == techniques::ParameterType::direction)
+      u.value = techniques::worldDirection(viewOnly, values.vec3(p.name));
+    else
+      u.value = glm::vec3(values.number(p.name));
+    L.parameters.push_back(u);
+  }
   L.eye = cam.eye;
   L.orthographic = cam.orthographic;
   L.towardsViewer = glm::normalize(toWorld * glm::vec3(0.0f, 0.0f, 1.0f));
@@ -430,8 +447,19 @@ void SceneGL::renderLit() {
   auto seti = [&](const char* name, int v) {
     if (gl.hasUniform(p, name)) gl.setUniform(p, name, v);
   };
-  set3("toLight", L.toLight);
-  set1("ambient", L.ambient);
+  for (const Lit::Uniform& u : L.parameters) {
+    switch (u.type) {
+      case techniques::ParameterType::direction:
+        set3(u.name.c_str(), u.value);
+        break;
+      case techniques::ParameterType::number:
+        set1(u.name.c_str(), u.value.x);
+        break;
+      default:  // integer, boolean
+        seti(u.name.c_str(), int(u.value.x));
+        break;
+    }
+  }
   seti("imageBased", L.env ? 1 : 0);
   if (L.env) {
     set1("maxLevel", float(L.env->radiance.levels() - 1));

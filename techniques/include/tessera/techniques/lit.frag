@@ -19,8 +19,8 @@ uniform float metallicFactor, roughnessFactor, occlusionStrength;
 uniform int alphaMode;  // 0 opaque, 1 mask, 2 blend
 uniform float alphaCutoff;
 
-// The directional light (world space, unit) and the ambient term.
-uniform vec3 toLight;
+// The parameters: the direction towards the light (world space, unit) and the ambient term.
+uniform vec3 light;
 uniform float ambient;
 
 // The image-based light.
@@ -52,7 +52,7 @@ void main() {
   float alpha = alphaMode == 2 ? base.a : 1.0;
 
   if (!imageBased) {
-    float diffuse = max(dot(n, toLight), 0.0);
+    float diffuse = max(dot(n, light), 0.0);
     vec3 c = base.rgb * (ambient + (1.0 - ambient) * diffuse);
     fragColor = vec4(c + e, alpha);
     return;

@@ -90,7 +90,11 @@ class Program {
   virtual DrawStats drawBackground(const Framebuffer& /*fb*/) const { return {}; }
 };
 
-/// GLSL source text of a technique's counterpart (GLSL 3.30 core, `#include` lines resolved).
+/// GLSL source text of a technique's counterpart (GLSL 3.30 core, `#include` lines resolved). The
+/// host (the GL reference, scenes/glref) drives every technique's GLSL the same way: lit.vert's
+/// attributes and uniforms, the material's uniforms as lit.frag names them, and each parameter as
+/// a uniform of its own name (number: float, integer: int, boolean: bool, direction: vec3 in
+/// world space, unit length; see worldDirection()).
 struct GlslSource {
   std::string_view vertex, fragment;
   bool empty() const { return fragment.empty(); }
@@ -124,6 +128,10 @@ std::string techniqueNameList();
 /// gives them: "0.2", "1", "-0.4,0.6,0.7".
 ParameterValues parseParameters(const Technique& t, const std::map<std::string, std::string>& given,
                                 bool withEnvironment);
+
+/// A direction parameter (given in view space: x right, y up, z towards the viewer) in world
+/// space, unit length: what a technique's functors and its GLSL uniform of the same name get.
+glm::vec3 worldDirection(const FrameInputs& frame, glm::vec3 viewDirection);
 
 /// "name  type  default  range: description" lines for `tessera techniques`.
 std::string describe(const Technique& t);
