@@ -3,6 +3,7 @@
 add_library(tessera_shading STATIC
   src/color.cpp
   src/exactmath.cpp
+  src/format.cpp
   src/image_io.cpp
   src/sampler.cpp
   src/sampler_avx2.cpp

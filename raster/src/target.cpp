@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -28,26 +29,81 @@ void checkSize(int32_t w, int32_t h, const char* what) {
                                 std::to_string(kMaxTargetSize));
   }
 }
-}  // namespace
 
-const char* formatName(Format f) {
-  switch (f) {
-    case Format::rgba8Unorm:
-      return "rgba8Unorm";
-    case Format::rgba8Srgb:
-      return "rgba8Srgb";
-    case Format::rgba16Float:
-      return "rgba16Float";
-    case Format::rgba32Float:
-      return "rgba32Float";
+void checkFormat(Format f, const char* what) {
+  if (!isRenderable(f)) {
+    throw std::invalid_argument(std::string(what) + ": format " + formatName(f) +
+                                " is not renderable (rgba8Unorm, rgba8Srgb, rgba16Float and "
+                                "rgba32Float are)");
   }
-  return "?";
 }
+}  // namespace
 
 ColorTarget::ColorTarget(int32_t width, int32_t height, Format format)
     : width_(width), height_(height), format_(format) {
   checkSize(width, height, "colour target");
-  data_.assign(size_t(width) * size_t(height) * bytesPerPixel(format) + kPaddingBytes, 0);
+  checkFormat(format, "colour target");
+  storage_.assign(size_t(width) * size_t(height) * bytesPerPixel(format) + kPaddingBytes, 0);
+  data_ = storage_.data();
+  size_ = storage_.size();
+}
+
+ColorTarget ColorTarget::view(void* pixels, int32_t width, int32_t height, Format format) {
+  checkSize(width, height, "colour target view");
+  checkFormat(format, "colour target view");
+  // The output merger stores RGBA8 pixels as 32-bit words.
+  if (!pixels || reinterpret_cast<uintptr_t>(pixels) % 4 != 0)
+    throw std::invalid_argument("colour target view: pixels are null or not 4-byte aligned");
+  ColorTarget t;
+  t.width_ = width;
+  t.height_ = height;
+  t.format_ = format;
+  t.data_ = static_cast<uint8_t*>(pixels);
+  t.size_ = size_t(width) * size_t(height) * bytesPerPixel(format);
+  return t;
+}
+
+ColorTarget::ColorTarget(const ColorTarget& o)
+    : width_(o.width_),
+      height_(o.height_),
+      format_(o.format_),
+      data_(o.data_),
+      size_(o.size_),
+      storage_(o.storage_) {
+  if (ownsPixels()) data_ = storage_.data();
+}
+
+ColorTarget::ColorTarget(ColorTarget&& o) noexcept
+    : width_(o.width_),
+      height_(o.height_),
+      format_(o.format_),
+      data_(o.data_),
+      size_(o.size_),
+      storage_(std::move(o.storage_)) {
+  // A moved vector keeps its buffer, so data_ still points into storage_.
+  o.width_ = o.height_ = 0;
+  o.data_ = nullptr;
+  o.size_ = 0;
+}
+
+ColorTarget& ColorTarget::operator=(const ColorTarget& o) {
+  if (this != &o) *this = ColorTarget(o);
+  return *this;
+}
+
+ColorTarget& ColorTarget::operator=(ColorTarget&& o) noexcept {
+  if (this == &o) return *this;
+  width_ = o.width_;
+  height_ = o.height_;
+  format_ = o.format_;
+  data_ = o.data_;
+  size_ = o.size_;
+  storage_ = std::move(o.storage_);
+  o.width_ = o.height_ = 0;
+  o.data_ = nullptr;
+  o.size_ = 0;
+  o.storage_.clear();
+  return *this;
 }
 
 namespace {
@@ -73,17 +129,25 @@ void ColorTarget::clear(glm::vec4 value) {
   encodePixel(format_, value, RGBA, px);
   const size_t bpp = bytesPerPixel(format_);
   const size_t bytes = size_t(width_) * size_t(height_) * bpp;
-  uint64_t pattern[2];
-  if (bpp == 4) {
-    std::memcpy(&pattern[0], px, 4);
-    std::memcpy(reinterpret_cast<uint8_t*>(&pattern[0]) + 4, px, 4);
+  // Every renderable format's pixel size is 4, 8 or 16 bytes, so the pixels are a whole number of
+  // 4-byte words and the pattern repeats every 1, 2 or 4 of them. 8-byte words where they fit
+  // (an owning target's storage, an even number of 4-byte pixels); a view of a texture level is
+  // only aligned to its 4-byte texels.
+  if (reinterpret_cast<uintptr_t>(data_) % 8 == 0 && bytes % 8 == 0) {
+    uint64_t pattern[2];
+    if (bpp == 4) {
+      std::memcpy(&pattern[0], px, 4);
+      std::memcpy(reinterpret_cast<uint8_t*>(&pattern[0]) + 4, px, 4);
+    } else {
+      std::memcpy(pattern, px, bpp);
+      if (bpp == 8) pattern[1] = pattern[0];
+    }
+    fillParallel(reinterpret_cast<uint64_t*>(data_), bytes / 8, pattern, bpp == 16 ? 2 : 1);
   } else {
+    uint32_t pattern[4];
     std::memcpy(pattern, px, bpp);
-    if (bpp == 8) pattern[1] = pattern[0];
+    fillParallel(reinterpret_cast<uint32_t*>(data_), bytes / 4, pattern, bpp / 4);
   }
-  // Every format's pixel size divides 16, so the target is a whole number of 8-byte words and the
-  // pattern repeats every one or two of them.
-  fillParallel(reinterpret_cast<uint64_t*>(data_.data()), bytes / 8, pattern, bpp == 16 ? 2 : 1);
 }
 
 glm::vec4 ColorTarget::read(int32_t x, int32_t y) const {

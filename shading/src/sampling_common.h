@@ -89,9 +89,9 @@ inline glm::vec4 decode(const LevelView& lv, int32_t x, int32_t y, int32_t z) {
 }
 
 /// The divisor that turns a filtered value in stored units into the result, per channel.
-inline glm::vec4 divisorOf(TexelFormat f) {
+inline glm::vec4 divisorOf(Format f) {
   if (!isByteFormat(f)) return glm::vec4(1.0f);
-  if (f == TexelFormat::rgba8Srgb) return glm::vec4(1.0f, 1.0f, 1.0f, 255.0f);
+  if (f == Format::rgba8Srgb) return glm::vec4(1.0f, 1.0f, 1.0f, 255.0f);
   return glm::vec4(255.0f);
 }
 inline glm::vec4 divisorOf(const Texture2D& t) { return divisorOf(t.format()); }

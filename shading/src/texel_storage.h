@@ -22,8 +22,8 @@ enum class ChannelRule { gpu, image };
 
 /// The storage format of `channels` components of `componentBytes` each (1: UNORM8, 2: UNORM16,
 /// 4: float). Throws std::invalid_argument (message prefixed by `what`) for other layouts.
-inline TexelFormat texelFormatFor(const char* what, int channels, int componentBytes, bool srgb,
-                                  ChannelRule rule = ChannelRule::gpu) {
+inline Format storageFormatFor(const char* what, int channels, int componentBytes, bool srgb,
+                               ChannelRule rule = ChannelRule::gpu) {
   if (channels < 1 || channels > 4)
     throw std::invalid_argument(std::string(what) + ": " + std::to_string(channels) + " channels");
   if (componentBytes != 1 && componentBytes != 2 && componentBytes != 4)
@@ -31,13 +31,13 @@ inline TexelFormat texelFormatFor(const char* what, int channels, int componentB
                                 std::to_string(componentBytes) + " bytes");
   if (rule == ChannelRule::image) channels = 4;  // grey (and alpha) is stored as RGBA
   if (componentBytes == 1) {
-    return srgb && channels >= 3 ? TexelFormat::rgba8Srgb
-           : channels == 1       ? TexelFormat::r8
-           : channels == 2       ? TexelFormat::rg8
-                                 : TexelFormat::rgba8;
+    return srgb && channels >= 3 ? Format::rgba8Srgb
+           : channels == 1       ? Format::r8Unorm
+           : channels == 2       ? Format::rg8Unorm
+                                 : Format::rgba8Unorm;
   }
-  if (componentBytes == 2) return channels == 1 ? TexelFormat::r16 : TexelFormat::rgba16;
-  return channels == 1 ? TexelFormat::r32f : TexelFormat::rgba32f;
+  if (componentBytes == 2) return channels == 1 ? Format::r16Unorm : Format::rgba16Unorm;
+  return channels == 1 ? Format::r32Float : Format::rgba32Float;
 }
 
 /// Converts n tightly packed pixels into `bytes` (componentBytes 1: RGBA8, R lowest) or `floats`

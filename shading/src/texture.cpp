@@ -15,32 +15,6 @@
 
 namespace tessera {
 
-const char* texelFormatName(TexelFormat f) {
-  switch (f) {
-    case TexelFormat::r8:
-      return "r8";
-    case TexelFormat::rg8:
-      return "rg8";
-    case TexelFormat::rgba8:
-      return "rgba8";
-    case TexelFormat::rgba8Srgb:
-      return "rgba8Srgb";
-    case TexelFormat::r16:
-      return "r16";
-    case TexelFormat::rgba16:
-      return "rgba16";
-    case TexelFormat::r16f:
-      return "r16f";
-    case TexelFormat::rgba16f:
-      return "rgba16f";
-    case TexelFormat::r32f:
-      return "r32f";
-    case TexelFormat::rgba32f:
-      return "rgba32f";
-  }
-  return "?";
-}
-
 int fullMipCount(int32_t width, int32_t height) {
   int n = 1;
   while (width > 1 || height > 1) {
@@ -92,7 +66,7 @@ Texture2D Texture2D::fromChannels(int32_t width, int32_t height, int channels, i
   const detail::ChannelRule rule =
       imageFile ? detail::ChannelRule::image : detail::ChannelRule::gpu;
   Texture2D t;
-  t.format_ = detail::texelFormatFor("texture", channels, componentBytes, srgb, rule);
+  t.format_ = detail::storageFormatFor("texture", channels, componentBytes, srgb, rule);
   t.layoutLevels(width, height, mipmaps);
   detail::convertPixels(data, size_t(width) * size_t(height), channels, componentBytes,
                         t.bytes_.data(), t.floats_.data(), rule);
@@ -100,9 +74,8 @@ Texture2D Texture2D::fromChannels(int32_t width, int32_t height, int channels, i
   return t;
 }
 
-Texture2D Texture2D::fromLevels(TexelFormat format,
-                                const std::vector<std::vector<glm::vec4>>& levels, int32_t width,
-                                int32_t height) {
+Texture2D Texture2D::fromLevels(Format format, const std::vector<std::vector<glm::vec4>>& levels,
+                                int32_t width, int32_t height) {
   Texture2D t;
   t.format_ = format;
   t.layoutLevels(width, height, levels.size() > 1);
@@ -117,7 +90,7 @@ Texture2D Texture2D::fromLevels(TexelFormat format,
     for (size_t i = 0; i < levels[l].size(); ++i) {
       const glm::vec4& c = levels[l][i];
       if (isByteFormat(format)) {
-        bool srgb = format == TexelFormat::rgba8Srgb;
+        bool srgb = format == Format::rgba8Srgb;
         uint8_t ch[4];
         for (int k = 0; k < 4; ++k)
           ch[k] = (srgb && k < 3) ? linearToSrgb8(c[k]) : floatToUnorm8(c[k]);
@@ -131,20 +104,44 @@ Texture2D Texture2D::fromLevels(TexelFormat format,
   return t;
 }
 
+Texture2D Texture2D::create(Format format, int32_t width, int32_t height, bool mipmaps) {
+  Texture2D t;
+  t.format_ = format;
+  t.layoutLevels(width, height, mipmaps);
+  // Zero in every channel the format has; the substituted ones as a lookup would read them.
+  if (!hasAlpha(format)) {
+    if (isByteFormat(format)) {
+      std::fill(t.bytes_.begin(), t.bytes_.end(), uint32_t(255) << 24);
+    } else {
+      std::fill(t.floats_.begin(), t.floats_.end(), glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    }
+  }
+  return t;
+}
+
+void* Texture2D::levelData(int level) {
+  if (level < 0 || level >= levels())
+    throw std::invalid_argument("texture: level " + std::to_string(level) + " of a texture with " +
+                                std::to_string(levels()) + " levels");
+  const size_t offset = levels_[size_t(level)].offset;
+  if (isByteFormat(format_)) return bytes_.data() + offset;
+  return floats_.data() + offset;
+}
+
 glm::vec4 Texture2D::texel(int level, int32_t x, int32_t y) const {
   const MipLevel& m = levels_[size_t(level)];
   size_t i = m.offset + size_t(y) * size_t(m.width) + size_t(x);
   if (!isByteFormat(format_)) return floats_[i];
   uint32_t p = bytes_[i];
   uint8_t c[4] = {uint8_t(p), uint8_t(p >> 8), uint8_t(p >> 16), uint8_t(p >> 24)};
-  if (format_ == TexelFormat::rgba8Srgb)
+  if (format_ == Format::rgba8Srgb)
     return {srgb8ToLinear(c[0]), srgb8ToLinear(c[1]), srgb8ToLinear(c[2]), unorm8ToFloat(c[3])};
   return {unorm8ToFloat(c[0]), unorm8ToFloat(c[1]), unorm8ToFloat(c[2]), unorm8ToFloat(c[3])};
 }
 
 void Texture2D::storeLinear(size_t i, const glm::vec4& s) {
   if (isByteFormat(format_)) {
-    const bool srgb = format_ == TexelFormat::rgba8Srgb;
+    const bool srgb = format_ == Format::rgba8Srgb;
     uint8_t c[4];
     for (int k = 0; k < 4; ++k) c[k] = (srgb && k < 3) ? linearToSrgb8(s[k]) : floatToUnorm8(s[k]);
     bytes_[i] = uint32_t(c[0]) | uint32_t(c[1]) << 8 | uint32_t(c[2]) << 16 | uint32_t(c[3]) << 24;
@@ -240,20 +237,24 @@ void Texture2D::separableLevel(int l, MipFilter filter) {
 
 void Texture2D::generateMipmaps(MipFilter filter) {
   const PinnedFloatingPoint pinned;  // the caller's FTZ/DAZ or rounding mode change nothing
-  // Rebuild the chain from level 0 (the layout may have been a single level).
   const int32_t w0 = levels_[0].width, h0 = levels_[0].height;
-  std::vector<uint32_t> base8;
-  std::vector<glm::vec4> baseF;
-  if (isByteFormat(format_)) {
-    base8.assign(bytes_.begin(), bytes_.begin() + size_t(w0) * size_t(h0));
-  } else {
-    baseF.assign(floats_.begin(), floats_.begin() + size_t(w0) * size_t(h0));
-  }
-  layoutLevels(w0, h0, true);
-  if (isByteFormat(format_)) {
-    std::copy(base8.begin(), base8.end(), bytes_.begin());
-  } else {
-    std::copy(baseF.begin(), baseF.end(), floats_.begin());
+  // A chain that is already full keeps its storage: every texel of levels 1.. is overwritten
+  // below, and a colour target viewing one of its levels stays valid (render_to_texture.h).
+  if (levels() != fullMipCount(w0, h0)) {
+    // Lay the full chain out anew, keeping level 0.
+    std::vector<uint32_t> base8;
+    std::vector<glm::vec4> baseF;
+    if (isByteFormat(format_)) {
+      base8.assign(bytes_.begin(), bytes_.begin() + size_t(w0) * size_t(h0));
+    } else {
+      baseF.assign(floats_.begin(), floats_.begin() + size_t(w0) * size_t(h0));
+    }
+    layoutLevels(w0, h0, true);
+    if (isByteFormat(format_)) {
+      std::copy(base8.begin(), base8.end(), bytes_.begin());
+    } else {
+      std::copy(baseF.begin(), baseF.end(), floats_.begin());
+    }
   }
   for (size_t l = 1; l < levels_.size(); ++l) {
     if (filter != MipFilter::box) {

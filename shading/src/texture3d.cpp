@@ -51,7 +51,7 @@ void Texture3D::layout(int32_t w, int32_t h, int32_t d, bool mipmaps) {
 
 void Texture3D::store(size_t index, const glm::vec4& c) {
   if (isByteFormat(format_)) {
-    const bool srgb = format_ == TexelFormat::rgba8Srgb;
+    const bool srgb = format_ == Format::rgba8Srgb;
     uint8_t ch[4];
     for (int k = 0; k < 4; ++k) ch[k] = (srgb && k < 3) ? linearToSrgb8(c[k]) : floatToUnorm8(c[k]);
     bytes_[index] =
@@ -64,7 +64,7 @@ void Texture3D::store(size_t index, const glm::vec4& c) {
 Texture3D Texture3D::fromPixels(int32_t width, int32_t height, int32_t depth, int channels,
                                 int componentBytes, const void* data, bool srgb, bool mipmaps) {
   Texture3D t;
-  t.format_ = detail::texelFormatFor("3D texture", channels, componentBytes, srgb);
+  t.format_ = detail::storageFormatFor("3D texture", channels, componentBytes, srgb);
   t.layout(width, height, depth, mipmaps);
   detail::convertPixels(data, size_t(width) * size_t(height) * size_t(depth), channels,
                         componentBytes, t.bytes_.data(), t.floats_.data());
@@ -72,9 +72,8 @@ Texture3D Texture3D::fromPixels(int32_t width, int32_t height, int32_t depth, in
   return t;
 }
 
-Texture3D Texture3D::fromLevels(TexelFormat format,
-                                const std::vector<std::vector<glm::vec4>>& levels, int32_t width,
-                                int32_t height, int32_t depth) {
+Texture3D Texture3D::fromLevels(Format format, const std::vector<std::vector<glm::vec4>>& levels,
+                                int32_t width, int32_t height, int32_t depth) {
   Texture3D t;
   t.format_ = format;
   t.layout(width, height, depth, levels.size() > 1);
@@ -100,7 +99,7 @@ glm::vec4 Texture3D::texel(int level, int32_t x, int32_t y, int32_t z) const {
   if (!isByteFormat(format_)) return floats_[i];
   const uint32_t p = bytes_[i];
   const uint8_t c[4] = {uint8_t(p), uint8_t(p >> 8), uint8_t(p >> 16), uint8_t(p >> 24)};
-  if (format_ == TexelFormat::rgba8Srgb)
+  if (format_ == Format::rgba8Srgb)
     return {srgb8ToLinear(c[0]), srgb8ToLinear(c[1]), srgb8ToLinear(c[2]), unorm8ToFloat(c[3])};
   return {unorm8ToFloat(c[0]), unorm8ToFloat(c[1]), unorm8ToFloat(c[2]), unorm8ToFloat(c[3])};
 }

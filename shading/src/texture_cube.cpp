@@ -38,8 +38,7 @@ TextureCube TextureCube::fromPixels(int32_t size, int channels, int componentByt
 }
 
 TextureCube TextureCube::fromLevels(
-    TexelFormat format, const std::array<std::vector<std::vector<glm::vec4>>, 6>& levels,
-    int32_t size) {
+    Format format, const std::array<std::vector<std::vector<glm::vec4>>, 6>& levels, int32_t size) {
   std::array<Texture2D, 6> t;
   for (size_t f = 0; f < 6; ++f) t[f] = Texture2D::fromLevels(format, levels[f], size, size);
   return fromFaces(std::move(t));
@@ -49,6 +48,24 @@ TextureCube TextureCube::load(const std::array<std::string, 6>& paths, bool srgb
   std::array<Texture2D, 6> t;
   for (size_t f = 0; f < 6; ++f) t[f] = Texture2D::load(paths[f], srgb, mipmaps);
   return fromFaces(std::move(t));
+}
+
+TextureCube TextureCube::create(Format format, int32_t size, bool mipmaps) {
+  std::array<Texture2D, 6> t;
+  for (size_t f = 0; f < 6; ++f) t[f] = Texture2D::create(format, size, size, mipmaps);
+  return fromFaces(std::move(t));
+}
+
+void TextureCube::generateMipmaps(MipFilter filter) {
+  if (empty()) return;
+  for (Texture2D& f : faces_) f.generateMipmaps(filter);
+}
+
+void* TextureCube::levelData(CubeFace face, int level) {
+  const int f = int(face);
+  if (f < 0 || f >= 6)
+    throw std::invalid_argument("cube map: face " + std::to_string(f) + " is not one of 0..5");
+  return faces_[size_t(f)].levelData(level);
 }
 
 namespace {

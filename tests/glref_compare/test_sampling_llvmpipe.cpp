@@ -240,7 +240,7 @@ TEST_F(glref_compare, TrilinearPlaneAtAGrazingAngle) {
           glm::vec4(float(64 + 2 * tri(x, 64)), float(64 + 2 * tri(y + 32, 64)), 0.0f, 255.0f) /
           255.0f);
   const auto levels = boxChain(level0, size, 2, [](int l) { return float(16 + 20 * l) / 255.0f; });
-  const Texture2D tex = Texture2D::fromLevels(TexelFormat::rgba8, levels, size, size);
+  const Texture2D tex = Texture2D::fromLevels(Format::rgba8Unorm, levels, size, size);
   ASSERT_EQ(tex.levels(), 9);
 
   // A grid over x in [-40, 40], z in [-160, 1], uv = (x, z) / 4; the eye 1 above it, looking
@@ -489,7 +489,7 @@ TEST_F(glref_compare, MirrorSphereWithASeamlessCubeMap) {
     levels[size_t(f)] =
         boxChain(level0, size, 1, [](int l) { return float(16 + 20 * l) / 255.0f; });
   }
-  const TextureCube cube = TextureCube::fromLevels(TexelFormat::rgba8, levels, size);
+  const TextureCube cube = TextureCube::fromLevels(Format::rgba8Unorm, levels, size);
   ASSERT_EQ(cube.levels(), 8);
 
   // A unit UV sphere, seen from a little above its equator.

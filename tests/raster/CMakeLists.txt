@@ -5,6 +5,7 @@ tessera_test(test_raster
   test_determinism.cpp
   test_state.cpp
   test_threading.cpp
+  test_render_to_texture.cpp
 )
 # Coverage against Mesa llvmpipe (skips where EGL gives no context).
 if(TARGET tessera_glref)

@@ -226,7 +226,7 @@ TEST(environmentMapping, CubeTexelDirectionsInvertTheFaceTable) {
 TEST(environmentConversion, RegionsLandOnTheirFacesAndHdrSurvives) {
   const TextureCube cube = cubeFromLatLong(regionLatLong(64, 32), 16);
   EXPECT_EQ(cube.size(), 16);
-  EXPECT_EQ(cube.format(), TexelFormat::rgba32f);
+  EXPECT_EQ(cube.format(), Format::rgba32Float);
   EXPECT_EQ(cube.levels(), 5);
   // Each face's centre (and most of the face: the regions are the faces' central cones) holds its
   // region's colour; +X keeps its value 5.

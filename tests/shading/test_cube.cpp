@@ -34,7 +34,7 @@ TextureCube indexCube(int size) {
       n = std::max(1, n / 2);
     }
   }
-  return TextureCube::fromLevels(TexelFormat::rgba32f, levels, size);
+  return TextureCube::fromLevels(Format::rgba32Float, levels, size);
 }
 
 using Q = simd::qfloat;
@@ -318,7 +318,7 @@ TEST(cube, ByteFormatsDecodeExactly) {
   }
   for (bool srgb : {false, true}) {
     const TextureCube t = TextureCube::fromPixels(4, 4, 1, ptr, srgb);
-    EXPECT_EQ(t.format(), srgb ? TexelFormat::rgba8Srgb : TexelFormat::rgba8);
+    EXPECT_EQ(t.format(), srgb ? Format::rgba8Srgb : Format::rgba8Unorm);
     EXPECT_EQ(t.levels(), 3);
     const glm::vec4 c = lookupLod(t, nearestSampler(), glm::vec3(-0.6f, 0.6f, -1.0f));  // -Z (1, 0)
     const uint8_t* p = px[5].data() + (0 * 4 + 3) * 4;
@@ -334,7 +334,7 @@ Texture2D idImage(int w, int h, float id) {
   std::vector<glm::vec4> px;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) px.push_back(glm::vec4(float(x), float(y), id, 1.0f));
-  return Texture2D::fromLevels(TexelFormat::rgba32f, {px}, w, h);
+  return Texture2D::fromLevels(Format::rgba32Float, {px}, w, h);
 }
 
 void expectFace(const TextureCube& c, int f, int x0, int y0, const Texture2D& src) {
@@ -351,7 +351,7 @@ TEST(cube, VerticalStripAndHorizontalCross) {
   const TextureCube a = TextureCube::fromVerticalStrip(strip);
   EXPECT_EQ(a.size(), n);
   EXPECT_EQ(a.levels(), 3);
-  EXPECT_EQ(a.format(), TexelFormat::rgba32f);
+  EXPECT_EQ(a.format(), Format::rgba32Float);
   for (int f = 0; f < 6; ++f) expectFace(a, f, 0, f * n, strip);
   const Texture2D cross = idImage(4 * n, 3 * n, 9.0f);
   const TextureCube b = TextureCube::fromHorizontalCross(cross);
@@ -364,7 +364,7 @@ TEST(cube, VerticalStripAndHorizontalCross) {
   for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = uint8_t(i * 7);
   const Texture2D bstrip = Texture2D::fromPixels(n, 6 * n, 4, 1, bytes.data(), true, false);
   const TextureCube c = TextureCube::fromVerticalStrip(bstrip);
-  EXPECT_EQ(c.format(), TexelFormat::rgba8Srgb);
+  EXPECT_EQ(c.format(), Format::rgba8Srgb);
   for (int f = 0; f < 6; ++f) expectFace(c, f, 0, f * n, bstrip);
 }
 

@@ -1,7 +1,7 @@
 // Image formats through Texture2D::load: every file is written by the test itself with
 // OpenImageIO into a temporary folder, with values chosen to be exact in the file format, and
-// read back to the bit: 16-bit PNG as rgba16 UNORM (c / 65535), 8-bit PNG as rgba8, Radiance HDR
-// and OpenEXR (half and float) as rgba32f keeping values above 1 and below 0.
+// read back to the bit: 16-bit PNG as rgba16Unorm (c / 65535), 8-bit PNG as rgba8Unorm, Radiance
+// HDR and OpenEXR (half and float) as rgba32Float keeping values above 1 and below 0.
 //
 // PNG alpha is straight (unassociated). OpenImageIO premultiplies PNG colour by alpha on read
 // unless told not to ("oiio:UnassociatedAlpha"); PngAlphaStaysStraight checks that
@@ -74,7 +74,7 @@ TEST_F(formats, Png16BitIsRgba16Unorm) {
     px.push_back(i % 4 == 3 ? 65535 : uint16_t(codes[i % 12] ^ uint16_t(i > 11 ? 0x5a5a : 0)));
   const std::string path = write("rgba16.png", 3, 2, 4, OIIO::TypeDesc::UINT16, px.data());
   const Texture2D t = Texture2D::load(path, false);
-  EXPECT_EQ(t.format(), TexelFormat::rgba16);
+  EXPECT_EQ(t.format(), Format::rgba16Unorm);
   EXPECT_EQ(t.levels(), 2);
   for (int y = 0; y < 2; ++y)
     for (int x = 0; x < 3; ++x) {
@@ -84,11 +84,11 @@ TEST_F(formats, Png16BitIsRgba16Unorm) {
       EXPECT_EQ(t.texel(0, x, y), want) << x << "," << y;
       EXPECT_EQ(sampleNearest(t, x, y), want) << x << "," << y;
     }
-  // RGB without alpha: rgba16 with A = 1.
+  // RGB without alpha: rgba16Unorm with A = 1.
   std::vector<uint16_t> rgb = {65535, 0, 1, 2, 3, 40000};
   const Texture2D t3 =
       Texture2D::load(write("rgb16.png", 2, 1, 3, OIIO::TypeDesc::UINT16, rgb.data()), false);
-  EXPECT_EQ(t3.format(), TexelFormat::rgba16);
+  EXPECT_EQ(t3.format(), Format::rgba16Unorm);
   EXPECT_EQ(t3.texel(0, 1, 0),
             glm::vec4(2.0f / 65535.0f, 3.0f / 65535.0f, 40000.0f / 65535.0f, 1.0f));
 }
@@ -97,12 +97,12 @@ TEST_F(formats, Png8BitIsRgba8) {
   std::vector<uint8_t> px = {0, 1, 128, 255, 254, 3, 77, 255};
   const Texture2D t =
       Texture2D::load(write("rgba8.png", 2, 1, 4, OIIO::TypeDesc::UINT8, px.data()), false);
-  EXPECT_EQ(t.format(), TexelFormat::rgba8);
+  EXPECT_EQ(t.format(), Format::rgba8Unorm);
   EXPECT_EQ(t.texel(0, 0, 0), glm::vec4(0.0f, unorm8ToFloat(1), unorm8ToFloat(128), 1.0f));
   EXPECT_EQ(sampleNearest(t, 1, 0),
             glm::vec4(unorm8ToFloat(254), unorm8ToFloat(3), unorm8ToFloat(77), 1.0f));
   const Texture2D s = Texture2D::load((dir_ / "rgba8.png").string(), true);
-  EXPECT_EQ(s.format(), TexelFormat::rgba8Srgb);
+  EXPECT_EQ(s.format(), Format::rgba8Srgb);
   EXPECT_EQ(s.texel(0, 1, 0),
             glm::vec4(srgb8ToLinear(254), srgb8ToLinear(3), srgb8ToLinear(77), 1.0f));
 }
@@ -115,7 +115,7 @@ TEST_F(formats, GreyFilesAreGreyAndR8TexelsAreRed) {
   for (bool srgb : {false, true}) {
     const Texture2D t =
         Texture2D::load(write("grey8.png", 4, 1, 1, OIIO::TypeDesc::UINT8, g8.data()), srgb);
-    EXPECT_EQ(t.format(), srgb ? TexelFormat::rgba8Srgb : TexelFormat::rgba8);
+    EXPECT_EQ(t.format(), srgb ? Format::rgba8Srgb : Format::rgba8Unorm);
     for (int x = 0; x < 4; ++x) {
       const float v = srgb ? srgb8ToLinear(g8[size_t(x)]) : unorm8ToFloat(g8[size_t(x)]);
       EXPECT_EQ(t.texel(0, x, 0), glm::vec4(v, v, v, 1.0f)) << x << " srgb " << srgb;
@@ -125,7 +125,7 @@ TEST_F(formats, GreyFilesAreGreyAndR8TexelsAreRed) {
   const std::vector<uint16_t> g16 = {1, 40000};
   const Texture2D t16 =
       Texture2D::load(write("grey16.png", 2, 1, 1, OIIO::TypeDesc::UINT16, g16.data()), false);
-  EXPECT_EQ(t16.format(), TexelFormat::rgba16);
+  EXPECT_EQ(t16.format(), Format::rgba16Unorm);
   const float v16 = 40000.0f / 65535.0f;
   EXPECT_EQ(t16.texel(0, 1, 0), glm::vec4(v16, v16, v16, 1.0f));
   const std::vector<uint8_t> ga = {90, 30, 250, 255};
@@ -139,7 +139,7 @@ TEST_F(formats, GreyFilesAreGreyAndR8TexelsAreRed) {
   EXPECT_EQ(tf.texel(0, 1, 0), glm::vec4(7.25f, 7.25f, 7.25f, 1.0f));
   // The same bytes as GPU texels.
   const Texture2D r8 = Texture2D::fromPixels(4, 1, 1, 1, g8.data(), false);
-  EXPECT_EQ(r8.format(), TexelFormat::r8);
+  EXPECT_EQ(r8.format(), Format::r8Unorm);
   EXPECT_EQ(r8.texel(0, 1, 0), glm::vec4(unorm8ToFloat(77), 0.0f, 0.0f, 1.0f));
   const Texture2D rg8 = Texture2D::fromPixels(2, 1, 2, 1, ga.data(), false);
   EXPECT_EQ(rg8.texel(0, 0, 0), glm::vec4(unorm8ToFloat(90), unorm8ToFloat(30), 0.0f, 1.0f));
@@ -205,7 +205,7 @@ TEST_F(formats, HdrIsFloatAndKeepsValuesAboveOne) {
                                  0.25f,   0.125f, 0.0625f, 0.0f,   0.0f, 0.0f};
   const Texture2D t =
       Texture2D::load(write("values.hdr", 3, 2, 3, OIIO::TypeDesc::FLOAT, px.data()), false);
-  EXPECT_EQ(t.format(), TexelFormat::rgba32f);
+  EXPECT_EQ(t.format(), Format::rgba32Float);
   for (int i = 0; i < 6; ++i) {
     const glm::vec4 want(px[size_t(i) * 3], px[size_t(i) * 3 + 1], px[size_t(i) * 3 + 2], 1.0f);
     EXPECT_EQ(t.texel(0, i % 3, i / 3), want) << i;
@@ -222,7 +222,7 @@ TEST_F(formats, ExrHalfIsFloatAndKeepsNegativesAndLargeValues) {
   for (float v : values) half.push_back(floatToHalf(v));
   const Texture2D t =
       Texture2D::load(write("half.exr", 3, 1, 4, OIIO::TypeDesc::HALF, half.data()), false);
-  EXPECT_EQ(t.format(), TexelFormat::rgba32f);
+  EXPECT_EQ(t.format(), Format::rgba32Float);
   for (int x = 0; x < 3; ++x) {
     const glm::vec4 want(halfToFloat(half[size_t(x) * 4]), halfToFloat(half[size_t(x) * 4 + 1]),
                          halfToFloat(half[size_t(x) * 4 + 2]),
@@ -238,7 +238,7 @@ TEST_F(formats, ExrFloatIsExact) {
   const std::vector<float> px = {-0.08f, 1e6f, 3.14159f, -123.5f, 1e-7f, 0.0f};
   const Texture2D t =
       Texture2D::load(write("float.exr", 2, 1, 3, OIIO::TypeDesc::FLOAT, px.data()), false);
-  EXPECT_EQ(t.format(), TexelFormat::rgba32f);
+  EXPECT_EQ(t.format(), Format::rgba32Float);
   EXPECT_EQ(t.texel(0, 0, 0), glm::vec4(-0.08f, 1e6f, 3.14159f, 1.0f));
   EXPECT_EQ(t.texel(0, 1, 0), glm::vec4(-123.5f, 1e-7f, 0.0f, 1.0f));
 }
@@ -249,7 +249,7 @@ TEST_F(formats, CityExrKeepsItsNegativeTexels) {
   const std::string path = std::string(TESSERA_SHARED_DIR) + "/assets/envmaps/city_exr/city.exr";
   if (!fs::exists(path)) GTEST_SKIP() << path << " is not here (shared assets only)";
   const Texture2D t = Texture2D::load(path, false, false);
-  EXPECT_EQ(t.format(), TexelFormat::rgba32f);
+  EXPECT_EQ(t.format(), Format::rgba32Float);
   float lo = 0, hi = 0;
   for (int y = 0; y < t.height(); ++y)
     for (int x = 0; x < t.width(); ++x) {

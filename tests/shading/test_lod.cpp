@@ -40,7 +40,7 @@ Texture2D levelIndexTexture() {
     levels.emplace_back(size_t(n) * size_t(n), glm::vec4(float(l), float(l), float(l), 1.0f));
     n = std::max(1, n / 2);
   }
-  return Texture2D::fromLevels(TexelFormat::rgba32f, levels, kSize, kSize);
+  return Texture2D::fromLevels(Format::rgba32Float, levels, kSize, kSize);
 }
 
 struct Plane {

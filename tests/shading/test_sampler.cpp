@@ -33,7 +33,7 @@ Texture2D indexTexture(int w, int h, bool mips) {
     lw = std::max(1, lw / 2);
     lh = std::max(1, lh / 2);
   }
-  return Texture2D::fromLevels(TexelFormat::rgba8, levels, w, h);
+  return Texture2D::fromLevels(Format::rgba8Unorm, levels, w, h);
 }
 
 glm::vec4 lane0(const glm::vec<4, simd::qfloat>& v) {
@@ -269,7 +269,7 @@ Texture2D levelValueTexture(int w, int h) {
     const int lw = std::max(1, w >> l), lh = std::max(1, h >> l);
     levels.emplace_back(size_t(lw) * size_t(lh), glm::vec4(float(l), float(l), float(l), 1.0f));
   }
-  return Texture2D::fromLevels(TexelFormat::rgba32f, levels, w, h);
+  return Texture2D::fromLevels(Format::rgba32Float, levels, w, h);
 }
 
 // A w x h float texture with texel (x, y) = (x, y, 0, 1), one level.
@@ -277,7 +277,7 @@ Texture2D coordTexture(int w, int h) {
   std::vector<glm::vec4> px;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) px.push_back(glm::vec4(float(x), float(y), 0.0f, 1.0f));
-  return Texture2D::fromLevels(TexelFormat::rgba32f, {px}, w, h);
+  return Texture2D::fromLevels(Format::rgba32Float, {px}, w, h);
 }
 
 }  // namespace
@@ -515,7 +515,7 @@ TEST(Sampler, TexelOffsets3D) {
   for (int z = 0; z < 4; ++z)
     for (int y = 0; y < 4; ++y)
       for (int x = 0; x < 4; ++x) px.push_back(glm::vec4(float(x), float(y), float(z), 1.0f));
-  const Texture3D vol = Texture3D::fromLevels(TexelFormat::rgba32f, {px}, 4, 4, 4);
+  const Texture3D vol = Texture3D::fromLevels(Format::rgba32Float, {px}, 4, 4, 4);
   Sampler3D s;
   s.sampler.magFilter = s.sampler.minFilter = Filter::nearest;
   s.sampler.mipmapMode = MipmapMode::none;
@@ -547,7 +547,7 @@ TEST(Sampler, SubTexelAndMipPrecisionBits) {
   // A 2x1 float texture (0 and 1), clamp to edge: linear filtering returns the weight alpha of
   // texel 1 itself, u - 0.5 = 2 s - 0.5.
   const std::vector<glm::vec4> px = {glm::vec4(0.0f), glm::vec4(1.0f)};
-  const Texture2D t = Texture2D::fromLevels(TexelFormat::rgba32f, {px}, 2, 1);
+  const Texture2D t = Texture2D::fromLevels(Format::rgba32Float, {px}, 2, 1);
   Sampler s;
   s.mipmapMode = MipmapMode::none;
   s.addressModeU = s.addressModeV = AddressMode::clampToEdge;
@@ -600,12 +600,12 @@ TEST(Sampler, PrecisionBitsApplyToCubeAnd3D) {
   s.subTexelPrecisionBits = 8;
   std::array<std::vector<std::vector<glm::vec4>>, 6> faces;
   for (auto& f : faces) f = {{glm::vec4(0.0f), glm::vec4(1.0f), glm::vec4(0.0f), glm::vec4(1.0f)}};
-  const TextureCube cube = TextureCube::fromLevels(TexelFormat::rgba32f, faces, 2);
+  const TextureCube cube = TextureCube::fromLevels(Format::rgba32Float, faces, 2);
   // +Z face, s_face = 0.5 * 0.1 + 0.5 = 0.55: u - 0.5 = 0.6 -> 153.6 / 256 -> 154 / 256.
   const glm::vec<3, Q> dir{Q(0.1f), Q(0.0f), Q(1.0f)};
   EXPECT_EQ(textureLod(cube, s, dir, Q(0.0f)).x[0], 154.0f / 256.0f);
   const Texture3D vol =
-      Texture3D::fromLevels(TexelFormat::rgba32f, {{glm::vec4(0.0f), glm::vec4(1.0f)}}, 2, 1, 1);
+      Texture3D::fromLevels(Format::rgba32Float, {{glm::vec4(0.0f), glm::vec4(1.0f)}}, 2, 1, 1);
   Sampler3D s3;
   s3.sampler = s;
   s3.addressModeW = AddressMode::clampToEdge;

@@ -29,7 +29,7 @@ Texture3D indexVolume(int w, int h, int d) {
     levels.push_back(px);
     lw = std::max(1, lw / 2), lh = std::max(1, lh / 2), ld = std::max(1, ld / 2);
   }
-  return Texture3D::fromLevels(TexelFormat::rgba32f, levels, w, h, d);
+  return Texture3D::fromLevels(Format::rgba32Float, levels, w, h, d);
 }
 
 glm::vec4 lane0(const glm::vec<4, Q>& v) { return glm::vec4(v.x[0], v.y[0], v.z[0], v.w[0]); }
@@ -55,7 +55,7 @@ TEST(texture3d, MipChainSizes) {
   EXPECT_EQ(textureSize(t, 2), glm::ivec3(1, 1, 2));
   EXPECT_EQ(textureSize(t, 3), glm::ivec3(1, 1, 1));
   EXPECT_EQ(textureQueryLevels(t), 4);
-  EXPECT_THROW(Texture3D::fromLevels(TexelFormat::rgba32f, {{glm::vec4(0)}}, 2, 1, 1),
+  EXPECT_THROW(Texture3D::fromLevels(Format::rgba32Float, {{glm::vec4(0)}}, 2, 1, 1),
                std::invalid_argument);
 }
 
@@ -64,7 +64,7 @@ TEST(texture3d, GeneratedMipsAreBoxAverages) {
   std::vector<float> v;
   for (int i = 0; i < 3 * 2 * 2; ++i) v.push_back(float(i * i));  // 3x2x2, one channel
   const Texture3D t = Texture3D::fromPixels(3, 2, 2, 1, 4, v.data());
-  EXPECT_EQ(t.format(), TexelFormat::r32f);
+  EXPECT_EQ(t.format(), Format::r32Float);
   ASSERT_EQ(t.levels(), 2);
   auto idx = [](int x, int y, int z) { return (z * 2 + y) * 3 + x; };
   float sum = 0;
@@ -114,7 +114,7 @@ TEST(texture3d, LinearWeightsByHand) {
   std::uniform_real_distribution<float> val(0.0f, 100.0f);
   std::vector<glm::vec4> px(4 * 2 * 4);
   for (glm::vec4& p : px) p = glm::vec4(val(rng), val(rng), val(rng), val(rng));
-  const Texture3D t = Texture3D::fromLevels(TexelFormat::rgba32f, {px}, 4, 2, 4);
+  const Texture3D t = Texture3D::fromLevels(Format::rgba32Float, {px}, 4, 2, 4);
   auto texel = [&](int x, int y, int z) { return px[size_t((z * 2 + y) * 4 + x)]; };
   Sampler3D s;
   s.sampler.mipmapMode = MipmapMode::none;

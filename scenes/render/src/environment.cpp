@@ -209,8 +209,8 @@ Environment loadEnvironment(const std::string& spec, bool linear) {
                                  sizeText(faces[0].width(), faces[0].height()));
       if (f > 0 && faces[f].format() != faces[0].format())
         throw std::runtime_error(names[f] + ": the " + kFaceNames[f] + " face is " +
-                                 texelFormatName(faces[f].format()) + " but the +X face (" +
-                                 names[0] + ") is " + texelFormatName(faces[0].format()));
+                                 formatName(faces[f].format()) + " but the +X face (" + names[0] +
+                                 ") is " + formatName(faces[0].format()));
     }
     return makeEnvironment(TextureCube::fromFaces(std::move(faces)), EnvironmentLayout::faces,
                            spec);

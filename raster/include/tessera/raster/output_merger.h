@@ -148,6 +148,8 @@ inline glm::vec4 decodePixel(Format f, const uint8_t* p) {
       std::memcpy(&v, p, 16);
       return v;
     }
+    default:  // not renderable: no ColorTarget has these formats
+      break;
   }
   return glm::vec4(0.0f);
 }
@@ -176,6 +178,8 @@ inline void encodePixel(Format f, const glm::vec4& c, uint8_t writeMask, uint8_t
         if (!(writeMask & (1u << i))) continue;
         std::memcpy(p + 4 * i, &c[i], 4);
       }
+      break;
+    default:  // not renderable: no ColorTarget has these formats
       break;
   }
 }

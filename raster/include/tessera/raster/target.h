@@ -1,13 +1,18 @@
 // Render targets: the images the output merger writes.
 //
 // Storage is row-major with row 0 the top row of the picture, in both conventions (the pipeline
-// maps GL's bottom-up window rows onto it). Colour formats follow Vulkan's:
+// maps GL's bottom-up window rows onto it), each pixel tightly packed (bytesPerPixel). The colour
+// formats are the renderable ones of format.h (isRenderable), Vulkan's:
 //   rgba8Unorm   8 bits per channel, c / 255
 //   rgba8Srgb    8 bits per channel, sRGB-encoded RGB (encoded on write, decoded for blending),
 //                linear alpha
 //   rgba16Float  IEEE half floats
 //   rgba32Float  IEEE floats
 // Depth is D32F.
+//
+// A ColorTarget either owns its pixels or views memory it does not own (ColorTarget::view; a
+// texture level is viewed through render_to_texture.h). The pipeline, clear(), read() and
+// writeImage() reach the pixels through data(), row() and rowPitch() only, so both behave alike.
 #pragma once
 
 #include <cstddef>
@@ -18,15 +23,9 @@
 #include <glm/gtc/type_precision.hpp>
 #include <glm/vec4.hpp>
 
+#include "tessera/shading/format.h"
+
 namespace tessera {
-
-enum class Format { rgba8Unorm, rgba8Srgb, rgba16Float, rgba32Float };
-
-/// Bytes per pixel of a colour format.
-constexpr size_t bytesPerPixel(Format f) {
-  return f == Format::rgba32Float ? 16 : f == Format::rgba16Float ? 8 : 4;
-}
-const char* formatName(Format f);
 
 /// Largest width or height of a target (Vulkan's maxFramebufferWidth on most desktop GPUs).
 inline constexpr int32_t kMaxTargetSize = 16384;
@@ -34,19 +33,37 @@ inline constexpr int32_t kMaxTargetSize = 16384;
 class ColorTarget {
  public:
   ColorTarget() = default;
-  /// Throws std::invalid_argument for sizes outside 1..kMaxTargetSize and std::bad_alloc when
-  /// memory runs out.
+  /// A target that owns its pixels, all bytes zero. Throws std::invalid_argument for sizes outside
+  /// 1..kMaxTargetSize or a format that is not renderable, and std::bad_alloc when memory runs out.
   ColorTarget(int32_t width, int32_t height, Format format);
+  /// A target that views `pixels` instead of owning memory: `height` rows of `width` pixels of
+  /// `format`, tightly packed (row pitch width * bytesPerPixel), row 0 the top of the picture,
+  /// aligned to 4 bytes. Nothing is copied: draws and clear() write `pixels` directly, which must
+  /// stay valid and unmoved while the view is used (copies of a view view the same pixels).
+  /// Throws std::invalid_argument as the owning constructor does, and for null or misaligned
+  /// `pixels`.
+  static ColorTarget view(void* pixels, int32_t width, int32_t height, Format format);
+
+  // An owning target's copy owns a copy of the pixels; a view's copy views the same pixels.
+  ColorTarget(const ColorTarget& other);
+  ColorTarget(ColorTarget&& other) noexcept;
+  ColorTarget& operator=(const ColorTarget& other);
+  ColorTarget& operator=(ColorTarget&& other) noexcept;
+  ~ColorTarget() = default;
 
   int32_t width() const { return width_; }
   int32_t height() const { return height_; }
   Format format() const { return format_; }
+  /// False for a view.
+  bool ownsPixels() const { return !storage_.empty(); }
   size_t rowPitch() const { return size_t(width_) * bytesPerPixel(format_); }
-  uint8_t* data() { return data_.data(); }
-  const uint8_t* data() const { return data_.data(); }
-  size_t sizeBytes() const { return data_.size(); }
-  uint8_t* row(int32_t y) { return data_.data() + size_t(y) * rowPitch(); }
-  const uint8_t* row(int32_t y) const { return data_.data() + size_t(y) * rowPitch(); }
+  uint8_t* data() { return data_; }
+  const uint8_t* data() const { return data_; }
+  /// The bytes data() points at: height * rowPitch for a view; an owning target has a little
+  /// padding after its last row.
+  size_t sizeBytes() const { return size_; }
+  uint8_t* row(int32_t y) { return data_ + size_t(y) * rowPitch(); }
+  const uint8_t* row(int32_t y) const { return data_ + size_t(y) * rowPitch(); }
 
   /// Fills every pixel with `value` converted to the format (sRGB-encoded for rgba8Srgb).
   void clear(glm::vec4 value);
@@ -59,7 +76,9 @@ class ColorTarget {
  private:
   int32_t width_ = 0, height_ = 0;
   Format format_ = Format::rgba8Unorm;
-  std::vector<uint8_t> data_;
+  uint8_t* data_ = nullptr;  // storage_.data(), or the viewed pixels
+  size_t size_ = 0;
+  std::vector<uint8_t> storage_;  // empty for a view
 };
 
 class DepthTarget {

@@ -1,12 +1,15 @@
 // Textures: images with mip chains, in the formats the pipeline samples.
 //
-// Storage keeps the source precision. 8-bit formats (R8, RG8, RGBA8, RGBA8 sRGB) are stored as four
-// bytes per texel (missing channels filled as Vulkan's "component substitution" says: 0 for G and
-// B, 1 for A); every wider format (R16/RGBA16 UNORM, R16F/RGBA16F, R32F/RGBA32F) is stored as four
-// floats per texel, which represent all of them exactly. sRGB-encoded texels are decoded to linear
-// before filtering (alpha is linear), as the Vulkan spec's "Texel Input Operations" require.
+// Storage keeps the source precision. The byte formats (r8Unorm, rg8Unorm, rgba8Unorm, rgba8Srgb;
+// format.h's isByteFormat) are stored as four bytes per texel (missing channels filled as Vulkan's
+// "component substitution" says: 0 for G and B, 1 for A); every wider format (r16Unorm,
+// rgba16Unorm, r16Float, rgba16Float, r32Float, rgba32Float) is stored as four floats per texel,
+// which represent all of them exactly. sRGB-encoded texels are decoded to linear before filtering
+// (alpha is linear), as the Vulkan spec's "Texel Input Operations" require.
 //
 // Mip levels follow GL's pyramid: level i is max(1, floor(size / 2^i)) on each axis, down to 1x1.
+// A level can be rendered into (raster/render_to_texture.h): levelData() is its writable storage,
+// and generateMipmaps() rebuilds the levels below it afterwards (glGenerateMipmap's role).
 #pragma once
 
 #include <cstddef>
@@ -16,26 +19,9 @@
 
 #include <glm/vec4.hpp>
 
-namespace tessera {
+#include "tessera/shading/format.h"
 
-enum class TexelFormat {
-  r8,
-  rg8,
-  rgba8,
-  rgba8Srgb,
-  r16,
-  rgba16,
-  r16f,
-  rgba16f,
-  r32f,
-  rgba32f,
-};
-const char* texelFormatName(TexelFormat f);
-/// True for the formats stored as four bytes per texel.
-constexpr bool isByteFormat(TexelFormat f) {
-  return f == TexelFormat::r8 || f == TexelFormat::rg8 || f == TexelFormat::rgba8 ||
-         f == TexelFormat::rgba8Srgb;
-}
+namespace tessera {
 
 /// How missing mip levels are made (only used when a texture is created without them). Every
 /// filter works in linear space (sRGB decoded), builds level i + 1 from level i as stored, and
@@ -74,9 +60,10 @@ class Texture2D {
   static Texture2D fromPixels(int32_t width, int32_t height, int channels, int componentBytes,
                               const void* data, bool srgb, bool mipmaps = true,
                               MipFilter mipFilter = MipFilter::box);
-  /// An RGBA8 (or sRGB) texture from explicitly given levels (e.g. a pre-filtered chain): level
-  /// i must be max(1, floor(w0 / 2^i)) x max(1, floor(h0 / 2^i)).
-  static Texture2D fromLevels(TexelFormat format, const std::vector<std::vector<glm::vec4>>& levels,
+  /// A texture from explicitly given levels (e.g. a pre-filtered chain), linear float RGBA per
+  /// texel (byte formats are quantized, sRGB-encoded for rgba8Srgb): level i must be
+  /// max(1, floor(w0 / 2^i)) x max(1, floor(h0 / 2^i)).
+  static Texture2D fromLevels(Format format, const std::vector<std::vector<glm::vec4>>& levels,
                               int32_t width, int32_t height);
   /// Creates a texture from the decoded pixels of an image file, read by the file's colour model
   /// rather than as GPU formats: one channel is grey, (g, g, g, 1), and two are grey and alpha,
@@ -89,22 +76,39 @@ class Texture2D {
                              const void* data, bool srgb, bool mipmaps = true,
                              MipFilter mipFilter = MipFilter::box);
   /// Loads an image file through OpenImageIO (PNG, JPEG, HDR, EXR, TIFF, ...), alpha kept straight,
-  /// channels as fromImage reads them. 8-bit files become rgba8 (or rgba8Srgb when `srgb`),
-  /// 16-bit files rgba16, float files rgba32f. sRGB applies to 8-bit data only (GPUs have no
-  /// 16-bit or float sRGB formats): `srgb` is ignored for wider files. Throws std::runtime_error
-  /// naming the file. (For another mip filter, call generateMipmaps(filter) on the result.)
+  /// channels as fromImage reads them. 8-bit files become rgba8Unorm (or rgba8Srgb when
+  /// `srgb`), 16-bit files rgba16Unorm, float files rgba32Float. sRGB applies to 8-bit data only
+  /// (GPUs have no 16-bit or float sRGB formats): `srgb` is ignored for wider files. Throws
+  /// std::runtime_error naming the file. (For another mip filter, call generateMipmaps(filter) on
+  /// the result.)
   static Texture2D load(const std::string& path, bool srgb, bool mipmaps = true);
 
-  /// Replaces levels 1.. by a new chain computed from level 0 with `filter`.
+  /// A texture whose texels are all zero, with the components the format lacks substituted (an
+  /// r8Unorm or r32Float texel reads (0, 0, 0, 1)), and the full mip chain when `mipmaps`: storage
+  /// to render into, as glTexStorage2D or vkCreateImage make. Throws std::invalid_argument for
+  /// sizes outside 1..16384.
+  static Texture2D create(Format format, int32_t width, int32_t height, bool mipmaps = true);
+
+  /// Replaces levels 1.. by a new chain computed from level 0 with `filter`. A texture that already
+  /// has its full chain keeps its storage (pointers from levelData() stay valid); one with fewer
+  /// levels is laid out anew with the full chain.
   void generateMipmaps(MipFilter filter = MipFilter::box);
 
-  TexelFormat format() const { return format_; }
+  /// The writable storage of one level, as bytes() and floats() lay it out: width(level) texels
+  /// per row, tightly packed, row 0 (t = 0) first; packed RGBA8 (uint32_t, R lowest) for byte
+  /// formats, glm::vec4 otherwise. Writing it changes that level only (generateMipmaps() rebuilds
+  /// the others from level 0). Valid until the texture is destroyed or assigned to, or
+  /// generateMipmaps() lays out a chain that was not full. Throws std::invalid_argument for a
+  /// level outside 0..levels() - 1.
+  void* levelData(int level);
+
+  Format format() const { return format_; }
   int32_t width(int level = 0) const { return levels_[size_t(level)].width; }
   int32_t height(int level = 0) const { return levels_[size_t(level)].height; }
   int levels() const { return int(levels_.size()); }
   const MipLevel& level(int i) const { return levels_[size_t(i)]; }
   bool empty() const { return levels_.empty(); }
-  bool srgb() const { return format_ == TexelFormat::rgba8Srgb; }
+  bool srgb() const { return format_ == Format::rgba8Srgb; }
   /// Level 0 is a power of two on both axes (then every level is).
   bool isPowerOfTwo() const {
     const int32_t w = width(), h = height();
@@ -119,7 +123,7 @@ class Texture2D {
   const glm::vec4* floats() const { return floats_.data(); }
 
  private:
-  TexelFormat format_ = TexelFormat::rgba8;
+  Format format_ = Format::rgba8Unorm;
   std::vector<MipLevel> levels_;
   std::vector<uint32_t> bytes_;
   std::vector<glm::vec4> floats_;

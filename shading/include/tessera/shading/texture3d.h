@@ -55,14 +55,14 @@ class Texture3D {
                               bool mipmaps = true);
   /// Explicitly given levels (each levels[i] holds width_i * height_i * depth_i texels, x fastest);
   /// byte formats are quantized as Texture2D::fromLevels does.
-  static Texture3D fromLevels(TexelFormat format, const std::vector<std::vector<glm::vec4>>& levels,
+  static Texture3D fromLevels(Format format, const std::vector<std::vector<glm::vec4>>& levels,
                               int32_t width, int32_t height, int32_t depth);
 
   /// Replaces levels 1.. by a 2x2x2 box chain computed from level 0.
   void generateMipmaps();
 
-  TexelFormat format() const { return format_; }
-  bool srgb() const { return format_ == TexelFormat::rgba8Srgb; }
+  Format format() const { return format_; }
+  bool srgb() const { return format_ == Format::rgba8Srgb; }
   bool empty() const { return levels_.empty(); }
   int levels() const { return int(levels_.size()); }
   int32_t width(int level = 0) const { return levels_[size_t(level)].width; }
@@ -76,7 +76,7 @@ class Texture3D {
   const glm::vec4* floats() const { return floats_.data(); }
 
  private:
-  TexelFormat format_ = TexelFormat::rgba8;
+  Format format_ = Format::rgba8Unorm;
   std::vector<MipLevel3D> levels_;
   std::vector<uint32_t> bytes_;
   std::vector<glm::vec4> floats_;

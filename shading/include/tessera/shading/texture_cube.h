@@ -69,7 +69,7 @@ class TextureCube {
                                 bool mipmaps = true);
   /// Explicit levels per face (levels[face][level], each max(1, size >> level) squared texels),
   /// e.g. a pre-filtered chain; see Texture2D::fromLevels.
-  static TextureCube fromLevels(TexelFormat format,
+  static TextureCube fromLevels(Format format,
                                 const std::array<std::vector<std::vector<glm::vec4>>, 6>& levels,
                                 int32_t size);
   /// Six image files, +X, -X, +Y, -Y, +Z, -Z (Texture2D::load's format rules).
@@ -86,11 +86,22 @@ class TextureCube {
   static TextureCube fromHorizontalCross(const Texture2D& cross, bool mipmaps = true);
   static TextureCube loadVerticalStrip(const std::string& path, bool srgb, bool mipmaps = true);
   static TextureCube loadHorizontalCross(const std::string& path, bool srgb, bool mipmaps = true);
+  /// Six faces of `size` squared texels, all zero (Texture2D::create), with full mip chains when
+  /// `mipmaps`: a cube to render into (raster/render_to_texture.h).
+  static TextureCube create(Format format, int32_t size, bool mipmaps = true);
+
+  /// Rebuilds levels 1.. of every face from its level 0 (Texture2D::generateMipmaps; all faces end
+  /// up with the full chain, so they keep one level count). Filtering stays within each face.
+  void generateMipmaps(MipFilter filter = MipFilter::box);
+  /// The writable storage of one face's level (Texture2D::levelData, with its validity rule).
+  /// Faces themselves are only readable, so that they keep one size, format and level count.
+  /// Throws std::invalid_argument for a face outside +X..-Z or a level outside the chain.
+  void* levelData(CubeFace face, int level);
 
   bool empty() const { return faces_[0].empty(); }
   int32_t size(int level = 0) const { return faces_[0].width(level); }
   int levels() const { return faces_[0].levels(); }
-  TexelFormat format() const { return faces_[0].format(); }
+  Format format() const { return faces_[0].format(); }
   const Texture2D& face(int f) const { return faces_[size_t(f)]; }
   const Texture2D& face(CubeFace f) const { return faces_[size_t(f)]; }
   /// Texel (x, y) of a face's level, decoded to linear float RGBA.
