@@ -167,7 +167,7 @@ TEST(LitFunctors, ImageBasedLightUnderAConstantEnvironment) {
   const glm::vec4 c(0.5f, 0.25f, 2.0f, 1.0f);
   std::array<std::vector<std::vector<glm::vec4>>, 6> levels;
   for (auto& f : levels) f = {std::vector<glm::vec4>(4, c), std::vector<glm::vec4>(1, c)};
-  const TextureCube cube = TextureCube::fromLevels(TexelFormat::rgba32f, levels, 2);
+  const TextureCube cube = TextureCube::fromLevels(Format::rgba32Float, levels, 2);
   lit::ImageLight light;
   light.radiance = {&cube, {}};
   light.irradiance = {&cube, {}};
