@@ -11,3 +11,5 @@ target_link_libraries(test_cube PRIVATE OpenImageIO::OpenImageIO)
 target_link_libraries(test_formats PRIVATE OpenImageIO::OpenImageIO)
 # LOD against an analytic plane (isotropic and anisotropic).
 tessera_test(test_lod test_lod.cpp)
+# glsl.h's transcendentals, refract and faceforward against double references, in ulp.
+tessera_test(test_lane_math test_lane_math.cpp)

@@ -6,9 +6,10 @@
 // from. The overloads for vectors of lanes are constrained templates with GLM's own signatures, so
 // with both `using namespace glm` and `using namespace tessera` the call is never ambiguous.
 //
-// Transcendentals (exp2, log2, pow, exp, log) are tessera's own, built from basic IEEE operations:
-// the same bits on every CPU, for float and for both lane types. Their accuracy (a few ulp; see
-// each function) is what GPUs give, not what libm gives.
+// Transcendentals (exp2, log2, pow, exp, log here; sin, cos, tan, asin, acos, atan, refract and
+// faceforward in glsl_trig.h, included at the end) are tessera's own, built from basic IEEE
+// operations: the same bits on every CPU, for float and for both lane types. Their accuracy (a few
+// ulp; see each function) is what GPUs give, not what libm gives.
 #pragma once
 
 #include <bit>
@@ -97,8 +98,8 @@ inline T inversesqrt(T x) {
 
 // --- Exponential functions (deterministic, no libm) ---------------------------------------------
 
-/// log2 with an error below 2 ulp for normal and subnormal x; log2(0) = -inf, log2(x < 0) = NaN,
-/// log2(+inf) = +inf. Exact for powers of two.
+/// log2 with an error below 4 ulp for normal and subnormal x (3.7 measured, near x = 1.407);
+/// log2(0) = -inf, log2(x < 0) = NaN, log2(+inf) = +inf. Exact for powers of two.
 template <shader_float T>
 inline T log2(T x) {
   using I = detail::int_t<T>;
@@ -126,7 +127,8 @@ inline T log2(T x) {
   return r;
 }
 
-/// 2^x with an error below 2 ulp; underflows to 0 below -150, overflows to +inf at 128.
+/// 2^x with an error below 2 ulp (1.15 measured); underflows to 0 below -150, overflows to +inf at
+/// 128.
 template <shader_float T>
 inline T exp2(T x) {
   using I = detail::int_t<T>;
@@ -154,16 +156,20 @@ inline T exp2(T x) {
   return res;
 }
 
+/// e^x = exp2(x log2 e): 2 ulp for |x| <= 1, 10 ulp for |x| <= 10, 64 ulp up to the overflow
+/// (the product's rounding is magnified by exp2).
 template <shader_float T>
 inline T exp(T x) {
   return exp2(x * T(1.44269504f));
 }
+/// ln x = log2(x) ln 2: 4 ulp.
 template <shader_float T>
 inline T log(T x) {
   return log2(x) * T(0.693147181f);
 }
 /// x^y = exp2(y * log2(x)) for x >= 0 (GLSL leaves x < 0 undefined; here it gives NaN);
-/// pow(x, 0) = 1, pow(0, y > 0) = 0.
+/// pow(x, 0) = 1, pow(0, y > 0) = 0. Error 4 ulp where |y log2 x| <= 1, 14 ulp where <= 10, 48
+/// ulp where <= 40 (exp2 turns log2's absolute error into a relative one).
 template <shader_float T>
 inline T pow(T x, std::type_identity_t<T> y) {
   T r = exp2(y * log2(x));
@@ -211,6 +217,13 @@ TESSERA_VEC1F(log2)
 TESSERA_VEC1F(exp)
 TESSERA_VEC1F(log)
 #undef TESSERA_VEC1F
+template <glm::length_t L, typename T, glm::qualifier Q>
+requires std::is_same_v<T, float>
+inline glm::vec<L, T, Q> pow(glm::vec<L, T, Q> const& x, glm::vec<L, T, Q> const& y) {
+  glm::vec<L, T, Q> r;
+  for (glm::length_t i = 0; i < L; ++i) r[i] = pow(x[i], y[i]);
+  return r;
+}
 
 #define TESSERA_VEC2(name)                                                                \
   template <glm::length_t L, typename T, glm::qualifier Q>                                \
@@ -303,3 +316,5 @@ using tessera::operator/;
 using tessera::operator+;
 using tessera::operator-;
 }  // namespace tessera::scalar
+
+#include "tessera/shading/glsl_trig.h"
