@@ -482,19 +482,28 @@ glm::vec<3, T> trigLanes(glm::vec<3, T> v) {
 }  // namespace shader_like
 
 TEST(LaneMath, VectorOverloadsAreTesserasForFloatAndLanes) {
-  glm::vec3 v(0.3f, -0.7f, 0.9f), w(-2.0f, 0.5f, 1e-3f);
-  glm::vec3 a = shader_like::trig(v), b = shader_like::trig2(v, w);
-  for (int c = 0; c < 3; ++c) {
-    float e = tessera::sin(v[c]) + tessera::cos(v[c]) + tessera::tan(v[c]) + tessera::asin(v[c]) +
-              tessera::acos(v[c]) + tessera::atan(v[c]);
-    EXPECT_EQ(std::bit_cast<uint32_t>(a[c]), std::bit_cast<uint32_t>(e));
-    float e2 = tessera::atan(v[c], w[c]) + tessera::pow(std::fabs(w[c]), v[c]);
-    EXPECT_EQ(std::bit_cast<uint32_t>(b[c]), std::bit_cast<uint32_t>(e2));
+  // Many vectors: libm's correctly rounded results and tessera's differ in the last bit often
+  // enough that a call resolved to GLM's (libm) version shows.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> d(-1.0f, 1.0f);
+  for (int i = 0; i < 2000; ++i) {
+    glm::vec3 v(d(rng), d(rng), d(rng)), w(d(rng) * 4.0f, d(rng), d(rng) * 0.01f);
+    glm::vec3 a = shader_like::trig(v), b = shader_like::trig2(v, w);
+    for (int c = 0; c < 3; ++c) {
+      float e = tessera::sin(v[c]) + tessera::cos(v[c]) + tessera::tan(v[c]) + tessera::asin(v[c]) +
+                tessera::acos(v[c]) + tessera::atan(v[c]);
+      ASSERT_EQ(std::bit_cast<uint32_t>(a[c]), std::bit_cast<uint32_t>(e)) << i;
+      float e2 = tessera::atan(v[c], w[c]) + tessera::pow(std::fabs(w[c]), v[c]);
+      ASSERT_EQ(std::bit_cast<uint32_t>(b[c]), std::bit_cast<uint32_t>(e2)) << i;
+    }
+    glm::vec<3, SimdF> ls =
+        shader_like::trigLanes(glm::vec<3, SimdF>(SimdF(v.x), SimdF(v.y), SimdF(v.z)));
+    glm::vec<3, ScalarF> lc =
+        shader_like::trigLanes(glm::vec<3, ScalarF>(ScalarF(v.x), ScalarF(v.y), ScalarF(v.z)));
+    glm::vec3 lf = shader_like::trigLanes(v);
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_EQ(std::bit_cast<uint32_t>(ls[c][1]), std::bit_cast<uint32_t>(lc[c][2]));
+      ASSERT_EQ(std::bit_cast<uint32_t>(ls[c][1]), std::bit_cast<uint32_t>(lf[c]));
+    }
   }
-  glm::vec<3, SimdF> ls =
-      shader_like::trigLanes(glm::vec<3, SimdF>(SimdF(0.3f), SimdF(-0.7f), SimdF(0.9f)));
-  glm::vec<3, ScalarF> lc =
-      shader_like::trigLanes(glm::vec<3, ScalarF>(ScalarF(0.3f), ScalarF(-0.7f), ScalarF(0.9f)));
-  for (int c = 0; c < 3; ++c)
-    EXPECT_EQ(std::bit_cast<uint32_t>(ls[c][1]), std::bit_cast<uint32_t>(lc[c][2]));
 }

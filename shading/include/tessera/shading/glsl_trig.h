@@ -10,13 +10,15 @@
 //
 // Accuracy, in ulp of the correctly rounded result (measured by tests/shading/test_lane_math.cpp
 // over dense samples; docs/shading-maths.md has the table and the command that reproduces it):
-//   sin, cos   2 ulp for |x| <= 8192; results below 2^-11 in magnitude: 2^-34 absolute (2 ulp of
-//              2^-11), because the reduction keeps an absolute error (~|x| 2^-49) near the zeros.
-//   tan        3 ulp for |x| <= 8192 where |tan x| >= 2^-11 (2^-34 absolute below), and where
-//              x is not within 2^-20 |x| of a pole (there the reduced argument's error dominates).
+//   sin, cos   2 ulp for |x| <= 8192; results below 2^-11 in magnitude: 2 ulp of 2^-11 (2^-33)
+//              absolute, because the reduction keeps an absolute error (~|x| 2^-49) near the zeros.
+//   tan        3 ulp for |x| <= 8192 (below 2^-11: 3 ulp of 2^-11 absolute), where x is not within
+//              2^-20 |x| of a pole (there the reduced argument's error dominates).
 //   asin 3 ulp, acos 2 ulp, on [-1, 1].   atan 3 ulp.   atan(y, x) 3 ulp.
 //   refract    8 units of 2^-24 (eta + eta^2 / sqrt(k)) per component, for unit I and N.
 // Beyond |x| = 8192 sin, cos and tan stay finite (sin and cos in [-1, 1]) but lose accuracy.
+// For a float scalar call tessera::sin (or call from inside namespace tessera): where `using
+// namespace glm` is in effect, GLM's `using std::sin` beats a template for a float argument.
 #pragma once
 
 #include <cstdint>
@@ -137,7 +139,7 @@ inline auto isNanOrInf(T x) {
 
 // --- Angle and trigonometry functions (deterministic, no libm) ----------------------------------
 
-/// sin(x): 2 ulp for |x| <= 8192 (2^-34 absolute where |sin x| < 2^-11); sin(-0) = -0;
+/// sin(x): 2 ulp for |x| <= 8192 (2^-33 absolute where |sin x| < 2^-11); sin(-0) = -0;
 /// sin(+-inf) = sin(NaN) = NaN. Finite and in [-1, 1] for every finite x.
 template <shader_float T>
 inline T sin(T x) {
@@ -150,7 +152,7 @@ inline T sin(T x) {
   v = select(x == T(0.0f), x, v);  // the kernel's r + r z p gives +0 for r = -0
   return select(detail::isNanOrInf(x), x - x, v);
 }
-/// cos(x): 2 ulp for |x| <= 8192 (2^-34 absolute where |cos x| < 2^-11); cos(+-inf) = NaN.
+/// cos(x): 2 ulp for |x| <= 8192 (2^-33 absolute where |cos x| < 2^-11); cos(+-inf) = NaN.
 template <shader_float T>
 inline T cos(T x) {
   using I = detail::int_t<T>;
@@ -161,8 +163,8 @@ inline T cos(T x) {
   v = select((q & I(2)) == I(2), -v, v);
   return select(detail::isNanOrInf(x), x - x, v);
 }
-/// tan(x): 3 ulp for |x| <= 8192 (2^-34 absolute where |tan x| < 2^-11), except within 2^-20 |x|
-/// of a pole; tan(-0) = -0; tan(+-inf) = NaN.
+/// tan(x): 3 ulp for |x| <= 8192 (3 x 2^-34 absolute where |tan x| < 2^-11), except within 2^-20
+/// |x| of a pole; tan(-0) = -0; tan(+-inf) = NaN.
 template <shader_float T>
 inline T tan(T x) {
   using I = detail::int_t<T>;
@@ -259,7 +261,7 @@ requires shader_float<T>
 inline glm::vec<L, T, Q> refract(glm::vec<L, T, Q> const& I, glm::vec<L, T, Q> const& N, T eta) {
   T d = glm::dot(N, I);
   T k = T(1.0f) - eta * eta * (T(1.0f) - d * d);
-  T kk = max(k, T(0.0f));  // no sqrt of a negative number in lanes that return vec(0)
+  T kk = max(T(0.0f), k);  // no sqrt of a negative in lanes that return vec(0); NaN stays NaN
   glm::vec<L, T, Q> r = eta * I - (eta * d + sqrt(kk)) * N;
   return detail::selectVec(k < T(0.0f), glm::vec<L, T, Q>(T(0.0f)), r);
 }
