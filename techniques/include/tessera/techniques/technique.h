@@ -107,7 +107,10 @@ struct Technique {
   Needs needs;
   GlslSource glsl;
   /// Creates the frame's program. `values` come from parseParameters(); throws ParameterError if
-  /// the frame lacks what the technique requires.
+  /// the frame lacks what the technique requires. This is where a technique does its
+  /// pre-computation: what depends on the parameters and the frame is computed here, once per
+  /// frame; what depends on a material's textures (a map derived from a height map, say) the
+  /// program computes on its first draw of that texture and keeps.
   std::function<std::unique_ptr<Program>(const ParameterValues& values, const FrameInputs& frame)>
       create;
 };

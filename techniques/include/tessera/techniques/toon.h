@@ -1,7 +1,7 @@
 // toon: cel shading, the worked example of docs/techniques.md. GLSL twin: toon.frag (with
 // lit.vert).
 //   diffuse = floor(max(dot(n, light), 0) * bands) / bands      (the light in `bands` flat steps)
-//   color   = base.rgb * (ambient + (1 - ambient) * diffuse)
+//   color   = base.rgb * (ambient + (1 - ambient) * diffuse), alpha 1 (alpha modes ignored)
 #pragma once
 
 #include "tessera/techniques/lit.h"
