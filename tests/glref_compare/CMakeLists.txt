@@ -1,6 +1,8 @@
-# tests/glref_compare/: texture sampling against Mesa llvmpipe, rendered in the test through EGL
+# tests/glref_compare/: texture sampling and the GPU tessellator against Mesa llvmpipe, rendered in the test through EGL
 # surfaceless (tessera_glref). The tests skip, with the reason, where EGL gives no context.
 if(TARGET tessera_glref)
   tessera_test(test_glref_compare test_sampling_llvmpipe.cpp)
   target_link_libraries(test_glref_compare PRIVATE tessera_glref)
+  tessera_test(test_tessellator_llvmpipe test_tessellator_llvmpipe.cpp)
+  target_link_libraries(test_tessellator_llvmpipe PRIVATE tessera_glref)
 endif()
