@@ -349,7 +349,8 @@ std::vector<Patch> allPatches() {
           if (!(a == b && b == c)) ps.push_back({{a, b, c}, i});
   // Levels outside the allowed range, and a NaN or non-positive inner level (clamped, not
   // discarded).
-  for (float x : {0.25f, 0.999f, 1.0001f, 63.2f, 63.5f, 64.5f, 100.0f, 1e30f, kInf})
+  for (float x : {0.25f, 0.999f, 1.0000001f, 1.0001f, 2.0000002f, 3.0000002f, 63.2f, 63.5f, 64.5f,
+                  100.0f, 1e30f, kInf})
     for (float i : {1.0f, x}) {
       ps.push_back({{x, x, x}, i});
       ps.push_back({{x, 2.0f, 5.0f}, x});

@@ -7,6 +7,8 @@ tessera_test(test_raster
   test_threading.cpp
   test_render_to_texture.cpp
 )
+# The GPU tessellator's invariants (its llvmpipe comparison is in tests/glref_compare).
+tessera_test(test_tessellator_gpu test_tessellator_gpu.cpp)
 # Coverage against Mesa llvmpipe (skips where EGL gives no context).
 if(TARGET tessera_glref)
   tessera_test(test_llvmpipe_coverage test_llvmpipe_coverage.cpp)

@@ -44,8 +44,10 @@
 // Winding: with TessVertexOrder::ccw (GL's default `ccw`) every triangle is counter-clockwise in
 // the (u, v) plane drawn with u to the right and v up, i.e. its signed area
 // ((b - a) x (c - a)) / 2 over (u, v) is positive; `cw` reverses each triangle's last two
-// vertices. Every generated triangle has nonzero area except where the spec's rules force a
-// degenerate one (none do for the levels the specification allows; see the tests).
+// vertices. The triangles cover the domain exactly once (watertight, no overlap). Zero-area
+// triangles occur in one case: fractional_odd with an inner level <= 1 and an outer level above 1,
+// where the inner level 1 + 2^-16 puts the first ring within 16.16 rounding of the outer edges
+// (llvmpipe emits the same ones).
 //
 // Determinism: integer arithmetic, plus IEEE float subtraction for w; no libm. Any float input,
 // NaN and infinities included, gives a defined result.
