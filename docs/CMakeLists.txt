@@ -1,4 +1,4 @@
-# The program that renders docs/images/{coverage,quads,tiles}.png with tessera itself:
+# The program that renders docs/images/{coverage,quads,tiles,tessellation}.png with tessera itself:
 #   build/bin/tessera_figures docs/images
 add_executable(tessera_figures figures/figures.cpp)
 set_target_properties(tessera_figures PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

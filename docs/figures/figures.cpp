@@ -1,4 +1,4 @@
-// Renders the pictures of docs/architecture.md with tessera itself.
+// Renders the pictures of docs/architecture.md and docs/tessellation.md with tessera itself.
 //
 //   build/bin/tessera_figures docs/images
 //
@@ -13,6 +13,7 @@
 
 #include "tessera/raster/pipeline.h"
 #include "tessera/raster/setup.h"
+#include "tessera/raster/tessellator_gpu.h"
 
 using namespace tessera;
 
@@ -231,6 +232,47 @@ void tileFigure(const std::string& dir) {
   cv.save(dir + "/tiles.png");
 }
 
+// Figure 4 (docs/tessellation.md): the GPU tessellator's triangles for three spacings (columns)
+// and two level sets (rows). Each triangle is filled by its place in the emission order (blue
+// first, orange last) and outlined. The domain is drawn with u = 1 at the lower right, v = 1 at
+// the top and w = 1 at the lower left, so GL's ccw triangles are counter-clockwise on the page.
+void tessellationFigure(const std::string& dir) {
+  const float panel = 230, margin = 14;
+  struct Set {
+    std::array<float, 3> outer;
+    float inner;
+  };
+  const Set sets[2] = {{{3.5f, 3.5f, 3.5f}, 3.5f}, {{1, 4.7f, 7.9f}, 2.3f}};
+  const TessSpacing spacings[3] = {TessSpacing::equal, TessSpacing::fractionalOdd,
+                                   TessSpacing::fractionalEven};
+  Canvas cv{int(3 * panel), int(2 * panel), {}, {}};
+  for (int row = 0; row < 2; ++row)
+    for (int col = 0; col < 3; ++col) {
+      const TessTriangles t = tessellateTriangle(sets[row].outer, sets[row].inner, spacings[col]);
+      const float x0 = col * panel + margin, x1 = (col + 1) * panel - margin;
+      const float yTop = row * panel + margin, yBottom = (row + 1) * panel - margin;
+      // Canvas y grows downwards on the page here (the diagram's own convention).
+      const glm::vec2 A(x1, yBottom), B((x0 + x1) / 2, yTop), C(x0, yBottom);  // u, v, w = 1
+      auto at = [&](uint32_t i) {
+        const glm::vec3& c = t.coords[i];
+        return c.x * A + c.y * B + c.z * C;
+      };
+      const size_t n = t.triangleCount();
+      for (size_t k = 0; k < n; ++k) {
+        const float f = n > 1 ? float(k) / float(n - 1) : 0.0f;
+        const glm::vec4 fill(0.55f + 0.45f * f, 0.70f + 0.05f * f, 0.95f - 0.55f * f, 1.0f);
+        cv.tri(at(t.indices[3 * k]), at(t.indices[3 * k + 1]), at(t.indices[3 * k + 2]), fill);
+      }
+      for (size_t k = 0; k < n; ++k)
+        for (int e = 0; e < 3; ++e) {
+          const glm::vec2 a = at(t.indices[3 * k + size_t(e)]);
+          const glm::vec2 b = at(t.indices[3 * k + size_t((e + 1) % 3)]);
+          if (a != b) cv.line(a, b, 1.2f, glm::vec4(0.1f, 0.1f, 0.15f, 1.0f));
+        }
+    }
+  cv.save(dir + "/tessellation.png");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -240,6 +282,7 @@ int main(int argc, char** argv) {
     coverageFigure(dir);
     quadFigure(dir);
     tileFigure(dir);
+    tessellationFigure(dir);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tessera_figures: %s\n", e.what());
     return 1;
