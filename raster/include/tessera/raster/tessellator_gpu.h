@@ -31,6 +31,8 @@
 //   - Positions are computed in unsigned 16.16 fixed point (so 1.0 = 65536), with a rounded
 //     reciprocal per segment count; the exact fixed-point values become floats exactly, and
 //     w = (1 - u) - v is computed in float, as llvmpipe computes it.
+//     Levels are converted to 16.16 (nearest, ties to even) after clamping, so a level less
+//     than 2^-17 above an integer counts as that integer (fractional_even 2.0000002: 2 segments).
 //   - Fractional levels are placed by "split points": half of an edge (the other half mirrors it)
 //     is built from the floor and ceiling of half the level, and the one point that differs
 //     between them slides with the fraction; which point that is follows a ruler-function order.
