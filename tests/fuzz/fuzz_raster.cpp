@@ -237,7 +237,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // --- targets
   const int32_t w = in.ConsumeIntegralInRange<int32_t>(1, 70);
   const int32_t h = in.ConsumeIntegralInRange<int32_t>(1, 70);
-  const Format format = Format(in.ConsumeIntegralInRange<int>(0, 3));
+  // The renderable formats, in the order the corpus was made with.
+  static const Format kTargetFormats[] = {Format::rgba8Unorm, Format::rgba8Srgb,
+                                          Format::rgba16Float, Format::rgba32Float};
+  const Format format = kTargetFormats[in.ConsumeIntegralInRange<int>(0, 3)];
   const uint8_t attach = in.ConsumeIntegral<uint8_t>();
   const bool hasColor = (attach & 3) != 0;                   // 3 in 4
   const bool hasDepth = (attach & 12) != 0;                  // 3 in 4
