@@ -1,10 +1,14 @@
 // A program outside the tessera tree, built against the installed package: draws a triangle and
 // checks two pixels, then draws a camera scene the way the README shows and checks that it comes
-// out the right way up in both conventions.
+// out the right way up in both conventions, then draws a surface with the registry's lit
+// technique (its GLSL compiled into the library).
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include <tessera/raster/pipeline.h>
 #include <tessera/raster/projection.h>
+#include <tessera/techniques/technique.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 template <class T>
@@ -86,6 +90,32 @@ int main() {
   ok = onlyTopLeft(picture, "gl with glm::perspective") && ok;
   if (!ok) {
     std::printf("consumer: the camera scene is not the right way up\n");
+    return 1;
+  }
+  // The lit technique from the registry on a screen-filling triangle facing the viewer, lit
+  // head-on with ambient 0.25: base colour 0.8 comes out as 0.8 (0.2 if it were a back face).
+  const tessera::techniques::Technique* lit = tessera::techniques::findTechnique("lit");
+  if (!lit || std::string(lit->glsl.fragment).find("#version 330") == std::string::npos) {
+    std::printf("consumer: no lit technique, or no GLSL with it\n");
+    return 1;
+  }
+  const glm::vec3 positions[3] = {{-1.0f, -1.0f, 0.5f}, {3.0f, -1.0f, 0.5f}, {-1.0f, 3.0f, 0.5f}};
+  const glm::vec3 normals[3] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  tessera::techniques::Surface surface;
+  surface.vertices.positions = positions;
+  surface.vertices.normals = normals;
+  surface.material.baseColorFactor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+  const auto program = lit->create(
+      tessera::techniques::parseParameters(*lit, {{"light", "0,0,1"}, {"ambient", "0.25"}}, false),
+      tessera::techniques::FrameInputs{});
+  tessera::ColorTarget shaded(8, 8, tessera::Format::rgba32Float);
+  shaded.clear(glm::vec4(0.0f));
+  tessera::DrawCall litCall;
+  litCall.vertexCount = 3;
+  litCall.state.convention = tessera::Convention::gl;  // counter-clockwise in GL: a front face
+  program->draw(litCall, tessera::Framebuffer{&shaded, nullptr}, surface);
+  if (std::abs(shaded.read(3, 3).r - 0.8f) > 1e-6f) {
+    std::printf("consumer: lit gave %g, not 0.8\n", shaded.read(3, 3).r);
     return 1;
   }
   std::printf("consumer: ok\n");
