@@ -9,6 +9,7 @@ add_library(tessera_raster STATIC
   src/resolve_avx2.cpp
   src/setup.cpp
   src/target.cpp
+  src/tessellator_adaptive.cpp
   src/tessellator_gpu.cpp
   src/threading.cpp
 )

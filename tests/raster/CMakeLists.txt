@@ -9,6 +9,8 @@ tessera_test(test_raster
 )
 # The GPU tessellator's invariants (its llvmpipe comparison is in tests/glref_compare).
 tessera_test(test_tessellator_gpu test_tessellator_gpu.cpp)
+# The adaptive (course) tessellator: patterns, crack-freeness on welded seams, caps.
+tessera_test(test_tessellator_adaptive test_tessellator_adaptive.cpp)
 # Coverage against Mesa llvmpipe (skips where EGL gives no context).
 if(TARGET tessera_glref)
   tessera_test(test_llvmpipe_coverage test_llvmpipe_coverage.cpp)

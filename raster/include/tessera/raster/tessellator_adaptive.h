@@ -1,0 +1,182 @@
+// The course's adaptive tessellator (../shared/COURSE.md, section 2, "Adaptive subdivision"): each
+// edge of a triangle is split at its midpoint when a decision function says so (in the pipeline:
+// when its screen-space length exceeds a target in pixels), the triangle is replaced by the
+// precomputed pattern for its set of split edges, and the new triangles are processed again, up
+// to a maximum depth. docs/tessellation.md, section "The adaptive tessellator (the course's
+// scheme)", has the patterns in a picture.
+//
+// The patterns. Corners 0, 1, 2 in the input winding; edge e runs from corner e to corner
+// (e + 1) % 3 and m_e is its midpoint; the split mask has bit e set when edge e is split. There
+// are 7 non-empty masks, 3 up to rotation, and the code rotates the one canonical pattern of each
+// class onto the triangle:
+//   - one edge split (mask 1, 2, 4), rotated so that the split edge is edge 0:
+//       (0, m0, 2), (m0, 1, 2)                                        2 triangles
+//   - two edges split (mask 3, 6, 5), rotated so that the unsplit edge is edge 2 (corner 2 to 0):
+//       (m0, 1, m1), (0, m0, 2), (m0, m1, 2)                          3 triangles
+//     The quadrilateral 0, m0, m1, 2 left beside the corner triangle is cut by a fixed topological
+//     rule, never by a geometric one (a "shorter diagonal" rule would depend on positions that the
+//     neighbour does not see, and on rounding): the diagonal joins the midpoint of the split edge
+//     that follows the unsplit edge in winding order (m0) to the corner opposite that edge (2).
+//     The diagonal is interior to the triangle, so the rule cannot crack the mesh.
+//   - three edges split (mask 7): (0, m0, m2), (m0, 1, m1), (m2, m1, 2), (m0, m1, m2)  4 triangles
+// Every child keeps the parent's winding.
+//
+// Crack-free by construction. glTF duplicates vertices along UV seams and at poles, so a shared
+// edge of the surface is often two different index pairs. Here:
+//   - Edges are identified by their welded endpoints: `weld[v]` is the id of vertex v's welded
+//     position (vertices at equal positions share an id; an empty span means weld[v] = v).
+//   - Every point has one id, and its position is evaluated once per id (by the caller's
+//     `evaluate`, which may displace it). A point on an input edge is keyed by the edge's welded
+//     endpoints in canonical order (lower weld id first) and its dyadic parameter from the first
+//     one, so both triangles beside the edge get the same id. An interior point belongs to its
+//     input triangle; within it, the midpoint of a sub-edge is keyed by the sub-edge's point ids.
+//   - The split decision for an edge is made once per edge and per round, by calling
+//     `split(a, b)` with the positions of its two points in canonical order (lower point id
+//     first); both triangles beside the edge read that one decision. So the decision depends on
+//     the edge alone, even for a decision function that is not symmetric (or not pure). Edges
+//     whose two points are the same (degenerate input edges) are never split.
+//   - Because both sides of an edge take the same decision in the same round, each refinement
+//     round leaves a conforming mesh (every edge shared by its two triangles, no T-junction).
+//
+// Positions versus attributes. Position is shared per point id: `positions[id]`. Attributes are
+// per side: across a UV seam the two triangles beside an edge use different input vertices (same
+// position, different TEXCOORD_0), so each output triangle carries its input triangle (`patch`)
+// and the barycentric coordinates of each corner in that patch; the caller interpolates varyings
+// from the patch's three input vertices with those weights. Two triangles may thus give different
+// varyings at one point (the seam), but never different positions.
+//
+// Exactness and determinism. Barycentric coordinates and edge parameters are dyadic (k / 2^16 at
+// depth at most 16), held as integers and converted to float exactly. The component is serial:
+// `evaluate` is called once per point in point-id order, `split` once per edge per round in
+// triangle order; ids and output order follow from the input alone (ordered maps, no hash
+// iteration, no threads). No floating-point arithmetic is done on positions here.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace tessera {
+
+/// The largest maxDepth: barycentric coordinates stay exact k / 2^16 values.
+inline constexpr int kMaxAdaptiveDepth = 16;
+
+/// What a point is, and how to evaluate its position canonically.
+struct AdaptivePoint {
+  enum class Kind : uint8_t {
+    vertex,    ///< an input vertex (one point per welded id)
+    edge,      ///< on an input edge, strictly between its ends
+    interior,  ///< strictly inside an input triangle (that triangle's alone)
+  };
+  Kind kind = Kind::vertex;
+  /// The canonical description: position = weights[0] * P(corners[0]) + weights[1] *
+  /// P(corners[1]) + weights[2] * P(corners[2]), in that order, P being the input vertex position.
+  ///   vertex:   (v, v, v), (1, 0, 0), v the smallest input vertex index of that welded id that
+  ///             the indices reference;
+  ///   edge:     (a, b, b), (1 - t, t, 0), a and b the edge's ends as such representatives with
+  ///             weld(a) < weld(b), t = k / 2^16 measured from a; identical for both triangles
+  ///             beside the edge;
+  ///   interior: the patch's three input vertices in its winding, its barycentric coordinates.
+  uint32_t corners[3] = {0, 0, 0};
+  glm::vec3 weights{1.0f, 0.0f, 0.0f};
+  /// The input triangle where the point was first generated (or first referenced, for a vertex)
+  /// and its barycentric coordinates there: for a caller that wants one set of attributes per
+  /// point (attributes per side are in AdaptiveTriangle).
+  uint32_t patch = 0;
+  glm::vec3 bary{1.0f, 0.0f, 0.0f};
+};
+
+/// One output triangle, in its patch's winding.
+struct AdaptiveTriangle {
+  uint32_t patch = 0;             ///< the input triangle it lies in (its primitive id)
+  uint32_t point[3] = {0, 0, 0};  ///< point ids: positions are shared per id (crack-free)
+  glm::vec3 bary[3];  ///< each corner's barycentric coordinates in `patch`: attributes per side
+  uint8_t depth = 0;  ///< the number of splits that produced it
+};
+
+/// Statistics and the non-positional part of the result.
+struct AdaptiveMesh {
+  std::vector<AdaptivePoint> points;        ///< indexed by point id
+  std::vector<AdaptiveTriangle> triangles;  ///< by patch, then in the patterns' child order
+  /// A refinement round was wanted but would have made more than maxTriangles triangles; the
+  /// result is the mesh of the last complete round (conforming, crack-free), see below.
+  bool capped = false;
+  int depth = 0;  ///< the number of refinement rounds done
+};
+
+/// The result: the mesh and each point's position, evaluated once per point id.
+template <class Point>
+struct AdaptiveTessellation : AdaptiveMesh {
+  std::vector<Point> positions;  ///< positions[id] = evaluate(points[id])
+};
+
+namespace detail {
+/// A borrowed callable, so that the algorithm lives in the .cpp and the functors stay templates.
+template <class Signature>
+class FunctionRef;
+template <class R, class... Args>
+class FunctionRef<R(Args...)> {
+ public:
+  template <class F>
+  FunctionRef(F& f)
+      : object_(&f), call_([](void* o, Args... a) -> R {
+          return (*static_cast<F*>(o))(std::forward<Args>(a)...);
+        }) {}
+  R operator()(Args... a) const { return call_(object_, std::forward<Args>(a)...); }
+
+ private:
+  void* object_;
+  R (*call_)(void*, Args...);
+};
+
+/// The algorithm, on point ids: `evaluate(id, point)` is called once per new point (ids 0, 1,
+/// 2, ... in order), `split(a, b)` once per edge and round with point ids a < b.
+AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
+                                uint32_t vertexCount, int maxDepth, size_t maxTriangles,
+                                FunctionRef<void(uint32_t, const AdaptivePoint&)> evaluate,
+                                FunctionRef<bool(uint32_t, uint32_t)> split);
+}  // namespace detail
+
+/// Adaptive edge-split tessellation of the triangle list `indices` over `vertexCount` vertices.
+///
+/// - `weld`: per vertex, its welded position id (< vertexCount), or empty for the identity.
+/// - `maxDepth`: the most refinement rounds, clamped to [0, kMaxAdaptiveDepth]. Round r asks
+///   every triangle made by round r - 1 (the input, for r = 1) for its split mask; triangles with
+///   mask 0 are final, the others are replaced by their pattern.
+/// - `maxTriangles`: before a round is applied, the triangle count it would give is computed;
+///   if it exceeds maxTriangles the round is not applied, `capped` is set and the result is the
+///   mesh after the previous round: conforming and crack-free, at most maxTriangles triangles
+///   (or the input's count, if the input alone has more), never a partially applied round.
+/// - `evaluate(const AdaptivePoint&) -> Point`: the point's position (any type), called exactly
+///   once per point id, in id order.
+/// - `split(const Point& a, const Point& b) -> bool`: whether the edge from a to b is split;
+///   called with the lower point id first, once per edge and round (see the file comment).
+///
+/// Throws std::invalid_argument when indices.size() is not a multiple of 3, an index is
+/// >= vertexCount, weld is neither empty nor vertexCount long, or a weld id is >= vertexCount.
+/// Exceptions from the functors propagate.
+template <class Evaluate, class Split>
+auto tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
+                        uint32_t vertexCount, int maxDepth, size_t maxTriangles,
+                        const Evaluate& evaluate, const Split& split)
+    -> AdaptiveTessellation<
+        std::decay_t<std::invoke_result_t<const Evaluate&, const AdaptivePoint&>>> {
+  using Point = std::decay_t<std::invoke_result_t<const Evaluate&, const AdaptivePoint&>>;
+  AdaptiveTessellation<Point> out;
+  auto ev = [&](uint32_t, const AdaptivePoint& p) { out.positions.push_back(evaluate(p)); };
+  auto sp = [&](uint32_t a, uint32_t b) {
+    return bool(split(std::as_const(out.positions[a]), std::as_const(out.positions[b])));
+  };
+  static_cast<AdaptiveMesh&>(out) =
+      detail::tessellateAdaptive(indices, weld, vertexCount, maxDepth, maxTriangles,
+                                 detail::FunctionRef<void(uint32_t, const AdaptivePoint&)>(ev),
+                                 detail::FunctionRef<bool(uint32_t, uint32_t)>(sp));
+  return out;
+}
+
+}  // namespace tessera
