@@ -1,12 +1,14 @@
 // The adaptive edge-split tessellator (tessellator_adaptive.h). Round by round:
 //   1. every active triangle asks for the decision of each of its edges (one decision per edge
-//      and round, cached by the edge's point ids, so both sides read the same one);
+//      for the whole tessellation, cached by the edge's point ids, so both sides read the same
+//      one even in different rounds: a side whose triangle went final with the edge unsplit
+//      must never see its neighbour split that edge later);
 //   2. the triangle count after the round is computed; over the cap, the round is not applied;
 //   3. midpoints are found or created (keyed canonically, see below) and evaluated once;
 //   4. each split triangle is replaced by its pattern, rotated onto it.
 // Both triangles beside an edge meet it for the first time in the same round (by induction: the
 // input edges in round 1, a half edge in the round after its parent's split, which both sides
-// make in the same round), so the per-round caches are enough for the dedup, and are cleared.
+// make in the same round), so the point caches are needed for one round only, and are cleared.
 #include "tessera/raster/tessellator_adaptive.h"
 
 #include <algorithm>
@@ -141,7 +143,7 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
   }
 
   // --- rounds ------------------------------------------------------------------------------------
-  std::map<uint64_t, bool> decision;                                  // by point-id pair
+  std::map<uint64_t, bool> decision;  // by point-id pair, kept for the whole tessellation
   std::map<std::array<uint32_t, 3>, uint32_t> edgePoint, innerPoint;  // see midpoint()
   std::vector<uint8_t> masks;
 
@@ -188,7 +190,6 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
 
   for (int round = 0; round < maxDepth && !active.empty(); ++round) {
     // 1. decisions
-    decision.clear();
     masks.assign(active.size(), 0);
     size_t total = done.size();
     bool anySplit = false;

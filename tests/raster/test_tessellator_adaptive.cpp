@@ -16,6 +16,7 @@
 #include <cstring>
 #include <map>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
@@ -310,6 +311,26 @@ TEST(AdaptiveTessellator, CrackFreeWithAsymmetricDecision) {
                                       Evaluate{&m.positions}, SplitAsymmetric{seed});
     SCOPED_TRACE(seed);
     ASSERT_TRUE(closedManifold(r.triangles, [](uint32_t id) { return id; }));
+  }
+}
+
+// Not even purity is needed: a decision is asked once per edge and remembered, so a random
+// answer per call still gives one answer per edge.
+TEST(AdaptiveTessellator, CrackFreeWithImpureDecision) {
+  const Mesh m = unindexed(cubeMesh(2, true));
+  for (uint32_t seed = 0; seed < 100; ++seed) {
+    std::mt19937 rng(seed);
+    std::set<std::pair<Bits, Bits>> asked;
+    bool twice = false;
+    auto coin = [&](const glm::vec3& a, const glm::vec3& b) {
+      twice |= !asked.insert({bitsOf(a), bitsOf(b)}).second;
+      return (rng() & 1) != 0;
+    };
+    const auto r = tessellateAdaptive(m.indices, m.weld, uint32_t(m.positions.size()), 5, 1u << 20,
+                                      Evaluate{&m.positions}, coin);
+    SCOPED_TRACE(seed);
+    ASSERT_TRUE(closedManifold(r.triangles, [](uint32_t id) { return id; }));
+    EXPECT_FALSE(twice) << "an edge was asked twice";
   }
 }
 

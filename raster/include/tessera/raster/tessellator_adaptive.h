@@ -30,13 +30,15 @@
 //     endpoints in canonical order (lower weld id first) and its dyadic parameter from the first
 //     one, so both triangles beside the edge get the same id. An interior point belongs to its
 //     input triangle; within it, the midpoint of a sub-edge is keyed by the sub-edge's point ids.
-//   - The split decision for an edge is made once per edge and per round, by calling
-//     `split(a, b)` with the positions of its two points in canonical order (lower point id
-//     first); both triangles beside the edge read that one decision. So the decision depends on
-//     the edge alone, even for a decision function that is not symmetric (or not pure). Edges
-//     whose two points are the same (degenerate input edges) are never split.
-//   - Because both sides of an edge take the same decision in the same round, each refinement
-//     round leaves a conforming mesh (every edge shared by its two triangles, no T-junction).
+//   - The split decision for an edge is made once per edge, by calling `split(a, b)` with the
+//     positions of its two points in canonical order (lower point id first), and remembered:
+//     both triangles beside the edge read that one decision, in whichever round they meet it.
+//     So the decision depends on the edge alone, even for a decision function that is not
+//     symmetric, or not even pure. Edges whose two points are the same (degenerate input edges)
+//     are never split; a degenerate input triangle gives degenerate (zero-area) children.
+//   - Both sides of an edge meet it first in the same round and read the same decision, so each
+//     refinement round leaves a conforming mesh (every edge shared by its two triangles, no
+//     T-junction).
 //
 // Positions versus attributes. Position is shared per point id: `positions[id]`. Attributes are
 // per side: across a UV seam the two triangles beside an edge use different input vertices (same
@@ -47,8 +49,8 @@
 //
 // Exactness and determinism. Barycentric coordinates and edge parameters are dyadic (k / 2^16 at
 // depth at most 16), held as integers and converted to float exactly. The component is serial:
-// `evaluate` is called once per point in point-id order, `split` once per edge per round in
-// triangle order; ids and output order follow from the input alone (ordered maps, no hash
+// `evaluate` is called once per point in point-id order, `split` once per edge in triangle
+// order; ids and output order follow from the input alone (ordered maps, no hash
 // iteration, no threads). No floating-point arithmetic is done on positions here.
 #pragma once
 
@@ -135,7 +137,7 @@ class FunctionRef<R(Args...)> {
 };
 
 /// The algorithm, on point ids: `evaluate(id, point)` is called once per new point (ids 0, 1,
-/// 2, ... in order), `split(a, b)` once per edge and round with point ids a < b.
+/// 2, ... in order), `split(a, b)` once per edge with point ids a < b.
 AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
                                 uint32_t vertexCount, int maxDepth, size_t maxTriangles,
                                 FunctionRef<void(uint32_t, const AdaptivePoint&)> evaluate,
@@ -155,7 +157,7 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
 /// - `evaluate(const AdaptivePoint&) -> Point`: the point's position (any type), called exactly
 ///   once per point id, in id order.
 /// - `split(const Point& a, const Point& b) -> bool`: whether the edge from a to b is split;
-///   called with the lower point id first, once per edge and round (see the file comment).
+///   called with the lower point id first, once per edge (see the file comment).
 ///
 /// Throws std::invalid_argument when indices.size() is not a multiple of 3, an index is
 /// >= vertexCount, weld is neither empty nor vertexCount long, or a weld id is >= vertexCount.
