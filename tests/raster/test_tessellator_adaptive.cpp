@@ -334,6 +334,28 @@ TEST(AdaptiveTessellator, CrackFreeWithImpureDecision) {
   }
 }
 
+// The contract itself: split is called with the lower point id first, once per edge.
+TEST(AdaptiveTessellator, SplitCalledOncePerEdgeInCanonicalOrder) {
+  const Mesh m = unindexed(cubeMesh(2, true));
+  std::vector<std::pair<Bits, Bits>> calls;
+  auto record = [&](const glm::vec3& a, const glm::vec3& b) {
+    calls.push_back({bitsOf(a), bitsOf(b)});
+    return SplitAsymmetric{7}(a, b);
+  };
+  const auto r = tessellateAdaptive(m.indices, m.weld, uint32_t(m.positions.size()), 5, 1u << 20,
+                                    Evaluate{&m.positions}, record);
+  std::map<Bits, uint32_t> id;
+  for (uint32_t i = 0; i < r.positions.size(); ++i)
+    ASSERT_TRUE(id.emplace(bitsOf(r.positions[i]), i).second);  // distinct positions here
+  std::set<std::pair<uint32_t, uint32_t>> seen;
+  ASSERT_GT(calls.size(), 100u);
+  for (const auto& [a, b] : calls) {
+    const uint32_t ia = id.at(a), ib = id.at(b);
+    EXPECT_LT(ia, ib);
+    EXPECT_TRUE(seen.insert({std::min(ia, ib), std::max(ia, ib)}).second);
+  }
+}
+
 // Displaced sphere, screen-space edge length under random cameras: closed by point id, and by
 // the bits of the displaced positions (each edge's two triangles use the same two values).
 TEST(AdaptiveTessellator, CrackFreeDisplacedRandomCameras) {
