@@ -13,6 +13,7 @@
 
 #include "tessera/raster/pipeline.h"
 #include "tessera/raster/setup.h"
+#include "tessera/raster/tessellator_adaptive.h"
 #include "tessera/raster/tessellator_gpu.h"
 
 using namespace tessera;
@@ -273,6 +274,61 @@ void tessellationFigure(const std::string& dir) {
   cv.save(dir + "/tessellation.png");
 }
 
+// Figure 5 (docs/tessellation.md): the adaptive tessellator's seven patterns at depth 1, masks
+// 1, 2, 4 (one edge), 3, 6, 5 (two edges) and 7, then an adaptive example: a triangle split
+// wherever an edge is longer than a target that shrinks towards corner 0 (lower right). Split
+// edges are drawn red, their midpoints as dots; children are filled by their order.
+void adaptiveFigure(const std::string& dir) {
+  const float panel = 190, margin = 16;
+  const unsigned masks[7] = {1, 2, 4, 3, 6, 5, 7};
+  Canvas cv{int(4 * panel), int(2 * panel), {}, {}};
+  for (int k = 0; k < 8; ++k) {
+    const int col = k % 4, row = k / 4;
+    const float x0 = col * panel + margin, x1 = (col + 1) * panel - margin;
+    const float yTop = row * panel + margin, yBottom = (row + 1) * panel - margin;
+    // Corners 0, 1, 2 counter-clockwise on the page: lower right, top, lower left.
+    const std::vector<glm::vec2> C = {{x1, yBottom}, {(x0 + x1) / 2, yTop}, {x0, yBottom}};
+    const std::vector<uint32_t> idx = {0, 1, 2};
+    auto evaluate = [&](const AdaptivePoint& p) {
+      return p.weights[0] * C[p.corners[0]] + p.weights[1] * C[p.corners[1]] +
+             p.weights[2] * C[p.corners[2]];
+    };
+    const unsigned mask = k < 7 ? masks[k] : 0;
+    auto byMask = [&](const glm::vec2& a, const glm::vec2& b) {
+      for (int e = 0; e < 3; ++e) {
+        const glm::vec2 p = C[size_t(e)], q = C[size_t((e + 1) % 3)];
+        if ((a == p && b == q) || (a == q && b == p)) return (mask >> e & 1u) != 0;
+      }
+      return false;
+    };
+    auto byLength = [&](const glm::vec2& a, const glm::vec2& b) {
+      const glm::vec2 d = a - b, m = (a + b) * 0.5f - C[0];
+      const float target = 6.0f + 0.35f * glm::length(m);  // finer near corner 0
+      return glm::dot(d, d) > target * target;
+    };
+    const auto t = k < 7 ? tessellateAdaptive(idx, {}, 3, 1, 1000, evaluate, byMask)
+                         : tessellateAdaptive(idx, {}, 3, 6, 100000, evaluate, byLength);
+    const size_t n = t.triangles.size();
+    for (size_t i = 0; i < n; ++i) {
+      const float f = n > 1 ? float(i) / float(n - 1) : 0.0f;
+      const glm::vec4 fill(0.55f + 0.45f * f, 0.70f + 0.05f * f, 0.95f - 0.55f * f, 1.0f);
+      const AdaptiveTriangle& tri = t.triangles[i];
+      cv.tri(t.positions[tri.point[0]], t.positions[tri.point[1]], t.positions[tri.point[2]], fill);
+    }
+    for (const AdaptiveTriangle& tri : t.triangles)
+      for (int e = 0; e < 3; ++e)
+        cv.line(t.positions[tri.point[e]], t.positions[tri.point[(e + 1) % 3]], k < 7 ? 1.5f : 0.8f,
+                glm::vec4(0.1f, 0.1f, 0.15f, 1.0f));
+    if (k < 7)
+      for (int e = 0; e < 3; ++e)
+        if (mask >> e & 1u) {
+          const glm::vec2 a = C[size_t(e)], b = C[size_t((e + 1) % 3)];
+          cv.line(a, b, 4.0f, kEdge);
+          cv.dot((a + b) * 0.5f, 6.0f, kEdge);
+        }
+  }
+  cv.save(dir + "/tessellation_adaptive.png");
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -283,6 +339,7 @@ int main(int argc, char** argv) {
     quadFigure(dir);
     tileFigure(dir);
     tessellationFigure(dir);
+    adaptiveFigure(dir);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tessera_figures: %s\n", e.what());
     return 1;
