@@ -11,6 +11,7 @@
 
 #ifdef TESSERA_SCHEDULER_TBB
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #else
@@ -62,10 +63,17 @@ void runParallel(size_t count, const std::function<void(size_t)>& body, int thre
   static std::mutex arenaMutex;
   static std::shared_ptr<tbb::task_arena> cached;
   static int cachedThreads = 0;  // what `cached` was made for (TBB may report another count)
+  // TBB gives an arena no more workers than the machine has cores unless told otherwise; more
+  // threads than cores are asked for on purpose (determinism tests, --threads), so allow them.
+  static std::unique_ptr<tbb::global_control> allowed;
   std::shared_ptr<tbb::task_arena> arena;
   {
     std::lock_guard<std::mutex> lock(arenaMutex);
     if (cachedThreads != threads) {
+      allowed.reset();
+      if (threads > hardwareThreads())
+        allowed = std::make_unique<tbb::global_control>(
+            tbb::global_control::max_allowed_parallelism, size_t(threads));
       cached = std::make_shared<tbb::task_arena>(threads);
       cachedThreads = threads;
     }
