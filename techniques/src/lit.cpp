@@ -17,9 +17,6 @@ namespace {
 class LitProgram final : public Program {
  public:
   LitProgram(const ParameterValues& values, const FrameInputs& frame) : frame_(frame) {
-    // The view matrix is a rotation and a translation: its transpose takes view directions to
-    // world space.
-    const glm::mat3 toWorld = glm::transpose(glm::mat3(frame.view));
     light_.toLight = worldDirection(frame, values.vec3("light"));
     light_.ambient = values.number("ambient");
     if (frame.environment) {
@@ -29,7 +26,7 @@ class LitProgram final : public Program {
       image_.eye = frame.eye;
       image_.orthographic = frame.orthographic;
       // The viewer is towards +Z of view space.
-      image_.towardsViewer = glm::normalize(toWorld * glm::vec3(0.0f, 0.0f, 1.0f));
+      image_.towardsViewer = worldDirection(frame, glm::vec3(0.0f, 0.0f, 1.0f));
     }
   }
 

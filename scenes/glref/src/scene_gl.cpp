@@ -80,6 +80,12 @@ GLenum glWrap(AddressMode a) {
   }
 }
 
+/// Sampler state as a cache key: the fields glTF samplers set.
+int samplerKey(const Sampler& s) {
+  return int(s.magFilter) | int(s.minFilter) << 2 | int(s.mipmapMode) << 4 |
+         int(s.addressModeU) << 6 | int(s.addressModeV) << 9;
+}
+
 SamplerDesc samplerDesc(const Sampler& s) {
   SamplerDesc d;
   d.magFilter = s.magFilter == Filter::nearest ? GL_NEAREST : GL_LINEAR;
@@ -148,9 +154,9 @@ DrawState drawState(const PipelineState& st) {
 
 }  // namespace
 
-/// The shaded view with the lit technique: its GLSL twin (lit.vert, lit.frag) on the surfaces
+/// The shaded view: the technique's GLSL twin (technique.h's GlslSource protocol) on the surfaces
 /// that tessera's own SceneRenderer prepared, so both draw the same vertices and texels.
-struct SceneGL::Lit {
+struct SceneGL::Shaded {
   std::unique_ptr<scene::SceneRenderer> renderer;
   unsigned program = 0, background = 0, backgroundMesh = 0;
   struct Draw {
@@ -202,7 +208,7 @@ SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSetting
   Impl& m = *impl_;
   m.settings.convention = Convention::gl;
   if (m.settings.view == scene::View::shaded) {
-    initLit(gl, sc);
+    initShaded(gl, sc);
     return;
   }
   const char* fs = nullptr;
@@ -268,8 +274,7 @@ SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSetting
     if (m.settings.view == scene::View::basecolor && ref.valid() &&
         size_t(ref.image) < sc.images.size() && !sc.images[size_t(ref.image)].data.empty()) {
       Sampler s = scene::toSampler(ref.sampler);
-      int key2 = int(s.magFilter) | int(s.minFilter) << 2 | int(s.mipmapMode) << 4 |
-                 int(s.addressModeU) << 6 | int(s.addressModeV) << 9;
+      const int key2 = samplerKey(s);
       auto it = textureCache.find({ref.image, key2});
       if (it == textureCache.end()) {
         const bool srgb = !m.settings.linear;
@@ -279,12 +284,7 @@ SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSetting
         std::vector<TextureLevel> levels;
         for (int l = 0; l < t.levels(); ++l)
           levels.push_back({t.width(l), t.height(l), t.bytes() + t.level(l).offset});
-        SamplerDesc sd;
-        sd.magFilter = s.magFilter == Filter::nearest ? GL_NEAREST : GL_LINEAR;
-        sd.minFilter = glFilter(s.minFilter, s.mipmapMode);
-        sd.wrapS = glWrap(s.addressModeU);
-        sd.wrapT = glWrap(s.addressModeV);
-        unsigned tex = gl.texture2D(levels, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, sd);
+        unsigned tex = gl.texture2D(levels, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, samplerDesc(s));
         m.textures.push_back(tex);
         it = textureCache.emplace(std::make_pair(ref.image, key2), tex).first;
       }
@@ -303,8 +303,7 @@ SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSetting
 
 unsigned SceneGL::Impl::uploadTexture(const Texture2D& t, const Sampler& s,
                                       std::map<std::pair<const Texture2D*, int>, unsigned>& cache) {
-  const int key = int(s.magFilter) | int(s.minFilter) << 2 | int(s.mipmapMode) << 4 |
-                  int(s.addressModeU) << 6 | int(s.addressModeV) << 9;
+  const int key = samplerKey(s);
   auto it = cache.find({&t, key});
   if (it != cache.end()) return it->second;
   std::vector<TextureLevel> levels;
@@ -333,28 +332,27 @@ unsigned SceneGL::Impl::uploadCube(const TextureCube& c) {
   return tex;
 }
 
-void SceneGL::initLit(Context& gl, const scene::Scene& sc) {
+void SceneGL::initShaded(Context& gl, const scene::Scene& sc) {
   Impl& m = *impl_;
   const techniques::Technique* tech = techniques::findTechnique(m.settings.technique);
   if (!tech || tech->glsl.empty())
     throw std::invalid_argument("SceneGL: technique '" + m.settings.technique +
                                 "' has no GLSL counterpart");
-  lit_ = std::make_unique<Lit>();
-  Lit& L = *lit_;
+  shaded_ = std::make_unique<Shaded>();
+  Shaded& L = *shaded_;
   L.renderer = std::make_unique<scene::SceneRenderer>(sc, m.settings);
   L.clear = L.renderer->clearColor();
   const techniques::Technique& t = *tech;
   m.program = gl.program(std::string(t.glsl.vertex), std::string(t.glsl.fragment));
   m.framebuffer = gl.framebuffer(m.settings.width, m.settings.height, ColorFormat::rgba32f, true);
   const scene::ResolvedCamera& cam = L.renderer->camera();
-  const glm::mat3 toWorld = glm::transpose(glm::mat3(cam.view));
   L.env = m.settings.environment.get();
   const techniques::ParameterValues values =
       techniques::parseParameters(t, m.settings.params, L.env != nullptr);
   techniques::FrameInputs viewOnly;
   viewOnly.view = cam.view;
   for (const techniques::Parameter& p : t.parameters) {
-    Lit::Uniform u{p.name, p.type, glm::vec3(0.0f)};
+    Shaded::Uniform u{p.name, p.type, glm::vec3(0.0f)};
     if (p.use == techniques::ParameterUse::withoutEnvironment && L.env) continue;
     if (p.use == techniques::ParameterUse::withEnvironment && !L.env) continue;
     if (p.type == techniques::ParameterType::direction)
@@ -365,7 +363,7 @@ void SceneGL::initLit(Context& gl, const scene::Scene& sc) {
   }
   L.eye = cam.eye;
   L.orthographic = cam.orthographic;
-  L.towardsViewer = glm::normalize(toWorld * glm::vec3(0.0f, 0.0f, 1.0f));
+  L.towardsViewer = techniques::worldDirection(viewOnly, glm::vec3(0.0f, 0.0f, 1.0f));
   if (L.env) {
     L.radiance = m.uploadCube(L.env->radiance);
     L.irradiance = m.uploadCube(L.env->irradiance);
@@ -415,7 +413,7 @@ void SceneGL::initLit(Context& gl, const scene::Scene& sc) {
                      {5, 4, 14 * sizeof(float)}};
     md.indices = pd.indices.data();
     md.indexCount = pd.indices.size();
-    Lit::Draw d;
+    Shaded::Draw d;
     d.surface = &s;
     d.mesh = gl.mesh(md);
     m.meshes.push_back(d.mesh);
@@ -432,9 +430,9 @@ void SceneGL::initLit(Context& gl, const scene::Scene& sc) {
   }
 }
 
-void SceneGL::renderLit() {
+void SceneGL::renderShaded() {
   Impl& m = *impl_;
-  Lit& L = *lit_;
+  Shaded& L = *shaded_;
   Context& gl = m.gl;
   const unsigned p = m.program;
   gl.clear(m.framebuffer, &L.clear[0], 1.0f);
@@ -447,7 +445,13 @@ void SceneGL::renderLit() {
   auto seti = [&](const char* name, int v) {
     if (gl.hasUniform(p, name)) gl.setUniform(p, name, v);
   };
-  for (const Lit::Uniform& u : L.parameters) {
+  auto setMat3 = [&](const char* name, const glm::mat3& m) {
+    if (gl.hasUniform(p, name)) gl.setUniformMat3(p, name, &m[0][0]);
+  };
+  auto setMat4 = [&](const char* name, const glm::mat4& m) {
+    if (gl.hasUniform(p, name)) gl.setUniformMat4(p, name, &m[0][0]);
+  };
+  for (const Shaded::Uniform& u : L.parameters) {
     switch (u.type) {
       case techniques::ParameterType::direction:
         set3(u.name.c_str(), u.value);
@@ -488,14 +492,13 @@ void SceneGL::renderLit() {
   };
   for (size_t k = 0; k < L.draws.size(); ++k) {
     if (L.env && k == L.opaqueDraws) drawBackground();
-    const Lit::Draw& d = L.draws[k];
+    const Shaded::Draw& d = L.draws[k];
     const techniques::Surface& s = *d.surface;
     const techniques::Material& mt = s.material;
     gl.setUniformMat4(p, "mvp", &s.mvp[0][0]);
-    if (gl.hasUniform(p, "world")) gl.setUniformMat4(p, "world", &s.world[0][0]);
-    if (gl.hasUniform(p, "model")) gl.setUniformMat3(p, "model", &s.model[0][0]);
-    if (gl.hasUniform(p, "normalMatrix"))
-      gl.setUniformMat3(p, "normalMatrix", &s.normalMatrix[0][0]);
+    setMat4("world", s.world);
+    setMat3("model", s.model);
+    setMat3("normalMatrix", s.normalMatrix);
     const techniques::MaterialTexture* bound[5] = {&mt.baseColor, &mt.normal, &mt.emissive,
                                                    &mt.metallicRoughness, &mt.occlusion};
     for (int t = 0; t < 5; ++t) {
@@ -503,8 +506,7 @@ void SceneGL::renderLit() {
       gl.bindTexture(unsigned(t), d.textures[t]);
       seti(samplers[t], t);
       const std::string c = coords[t];
-      if (gl.hasUniform(p, (c + ".transform").c_str()))
-        gl.setUniformMat3(p, (c + ".transform").c_str(), &bound[t]->uvTransform[0][0]);
+      setMat3((c + ".transform").c_str(), bound[t]->uvTransform);
       seti((c + ".set").c_str(), bound[t]->set);
     }
     if (gl.hasUniform(p, "baseColorFactor"))
@@ -532,7 +534,7 @@ void SceneGL::renderLit() {
 
 SceneGL::~SceneGL() {
   Impl& m = *impl_;
-  if (lit_ && lit_->background) m.gl.releaseProgram(lit_->background);
+  if (shaded_ && shaded_->background) m.gl.releaseProgram(shaded_->background);
   for (unsigned mesh : m.meshes) m.gl.releaseMesh(mesh);
   for (unsigned t : m.textures) m.gl.releaseTexture(t);
   if (m.program) m.gl.releaseProgram(m.program);
@@ -540,7 +542,7 @@ SceneGL::~SceneGL() {
 }
 
 void SceneGL::render() {
-  if (lit_) return renderLit();
+  if (shaded_) return renderShaded();
   Impl& m = *impl_;
   const float black[4] = {0.0f, 0.0f, 0.0f,
                           m.settings.view == scene::View::primitive ? 0.0f : 1.0f};
@@ -562,11 +564,11 @@ void SceneGL::render() {
 }
 
 std::vector<uint8_t> SceneGL::read() {
-  if (lit_) throw std::invalid_argument("SceneGL: the shaded view is float: use readFloat()");
+  if (shaded_) throw std::invalid_argument("SceneGL: the shaded view is float: use readFloat()");
   return impl_->gl.readRGBA8(impl_->framebuffer);
 }
 std::vector<float> SceneGL::readFloat() {
-  if (!lit_) throw std::invalid_argument("SceneGL: readFloat() is for the shaded view");
+  if (!shaded_) throw std::invalid_argument("SceneGL: readFloat() is for the shaded view");
   return impl_->gl.readRGBA32F(impl_->framebuffer);
 }
 uint64_t SceneGL::triangleCount() const { return impl_->triangles; }

@@ -144,10 +144,6 @@ struct DrawData {
   techniques::Surface surface;      // its vertices, transforms and material
 };
 
-inline glm::vec3 normalOf(const DrawData& d, uint32_t i) {
-  return techniques::worldNormalOf(d.surface, i);
-}
-
 techniques::VertexInputs vertexInputs(const Primitive& p) {
   techniques::VertexInputs v;
   v.positions = p.positions;
@@ -249,7 +245,7 @@ struct NormalVS {
   const DrawData* d;
   NormalVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
     gl_Position = d->surface.mvp * glm::vec4(d->prim->positions[i], 1.0f);
-    return {normalOf(*d, i)};
+    return {techniques::worldNormalOf(d->surface, i)};
   }
 };
 struct NormalFS {
@@ -506,7 +502,8 @@ const ResolvedCamera& SceneRenderer::camera() const { return impl_->camera; }
 std::vector<SceneRenderer::PreparedDraw> SceneRenderer::preparedDraws() const {
   const Impl& m = *impl_;
   std::vector<PreparedDraw> r;
-  for (size_t i : m.order) r.push_back({&m.draws[i].surface, &m.states[i], m.draws[i].prim->indices});
+  for (size_t i : m.order)
+    r.push_back({&m.draws[i].surface, &m.states[i], m.draws[i].prim->indices});
   return r;
 }
 

@@ -56,6 +56,16 @@ struct int_of<float> {
 };
 template <class T>
 using int_t = typename int_of<T>::type;
+template <class T>
+struct bool_of {
+  using type = qbool_for<T>;
+};
+template <>
+struct bool_of<float> {
+  using type = bool;
+};
+template <class T>
+using bool_t = typename bool_of<T>::type;
 }  // namespace detail
 
 // --- Common functions --------------------------------------------------------------------------

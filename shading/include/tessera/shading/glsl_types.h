@@ -31,19 +31,9 @@
 
 namespace tessera {
 
-namespace detail {
-template <class T>
-struct qbool_of {
-  using type = qbool_for<T>;
-};
-template <>
-struct qbool_of<float> {
-  using type = bool;
-};
-}  // namespace detail
 /// The mask type of a shader float: qbool for lanes, bool for float.
 template <class T>
-using qbool_for_t = typename detail::qbool_of<T>::type;
+using qbool_for_t = detail::bool_t<T>;
 
 /// GLSL's sampler2D: a 2D texture and the sampler it is read with.
 struct sampler2D {

@@ -16,8 +16,8 @@ namespace tessera::glref {
 
 class SceneGL {
  public:
-  /// Supported views: basecolor, uv, primitive, depth, and the shaded view with the lit technique
-  /// (its GLSL twin, techniques/lit.frag, with or without an environment; RGBA32F). The shaded
+  /// Supported views: basecolor, uv, primitive, depth, and the shaded view with any technique
+  /// that has a GLSL twin (lit, toon; with or without an environment; RGBA32F). The shaded
   /// view draws the surfaces a tessera SceneRenderer prepares (computed normals and tangents,
   /// decoded textures uploaded level by level). `settings.convention` is ignored (always GL); the
   /// camera is resolved as tessera resolves it. Throws std::invalid_argument for other views and
@@ -34,11 +34,11 @@ class SceneGL {
 
  private:
   struct Impl;
-  struct Lit;
+  struct Shaded;
   std::unique_ptr<Impl> impl_;
-  std::unique_ptr<Lit> lit_;
-  void initLit(Context& gl, const scene::Scene& scene);
-  void renderLit();
+  std::unique_ptr<Shaded> shaded_;
+  void initShaded(Context& gl, const scene::Scene& scene);
+  void renderShaded();
 };
 
 }  // namespace tessera::glref
