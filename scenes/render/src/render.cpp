@@ -125,12 +125,6 @@ int textureCoordSet(const TextureRef& t) {
   return set == 1 ? 1 : 0;
 }
 
-std::vector<std::string> techniqueNames() {
-  std::vector<std::string> names;
-  for (const techniques::Technique* t : techniques::registry()) names.push_back(t->name);
-  return names;
-}
-
 namespace {
 
 using techniques::colorOf;

@@ -1,4 +1,4 @@
-// Rendering a loaded glTF scene: its draws, debug views and the default lit shading.
+// Rendering a loaded glTF scene: its draws, debug views and the technique that shades them.
 //
 // SceneRenderer turns a scene::Scene into tessera draws once (textures decoded and mipmapped,
 // samplers translated, cameras resolved, missing normals and tangents computed) and then renders
@@ -13,20 +13,12 @@
 //   basecolor  baseColorFactor x base colour texture x COLOR_0, opaque, RGBA8 sRGB
 //   overdraw   covered fragments per pixel before the depth test (render() leaves the counts in
 //              R of an RGBA32F target; overdrawColor() maps them to the documented ramp)
-// Without a view, the technique shades into an RGBA32F target (linear light). The one technique
-// so far is "lit": Lambert under one directional light plus a constant ambient term, emissive on
-// top, with glTF normal mapping (TANGENT, or MikkTSpace tangents generated when it is absent;
-// tangents.h). Its parameters (RenderSettings::params):
-//   light=x,y,z   direction towards the light in view space (x right, y up, z towards the viewer);
-//                 default -0.4,0.6,0.7 (from the upper left, in front)
-//   ambient=a     the constant term, 0..1 (default 0.15); the light contributes (1 - a) * N.L
-// With an environment (RenderSettings::environment, the CLI's --env; environment.h) the lit
-// technique is image-based instead: the environment is the background (a full-screen triangle
-// drawn after the opaque draws, where the depth buffer still holds the far plane) and the only
-// light: diffuse = (1 - F) (1 - metallic) base x irradiance(n), specular = F x radiance(r) at mip
-// level roughness x (levels - 1), r the reflected view direction, F Schlick's Fresnel term with
-// F0 = mix(0.04, base, metallic), both times the occlusion texture; `light` and `ambient` do not
-// apply (docs/scenes.md).
+// Without a view, the technique RenderSettings::technique names shades into an RGBA32F target
+// (linear light): one of the registry's (techniques/technique.h; `tessera techniques` lists them,
+// docs/techniques.md), with RenderSettings::params checked against its parameters. The default,
+// "lit", is Lambert under one directional light plus ambient with glTF normal mapping, or with
+// an environment (RenderSettings::environment, the CLI's --env; environment.h) image-based
+// light with the environment as the background (techniques/lit.h, docs/scenes.md).
 #pragma once
 
 #include <functional>
@@ -85,9 +77,6 @@ int textureCoordSet(const TextureRef& t);
 /// The colour ramp of the overdraw view: 0 black, 1 blue, 2 cyan, 3 green, 4 yellow, 5 orange,
 /// 6 red, 7 magenta, 8 or more white.
 glm::vec4 overdrawColor(float count);
-
-/// The names of the registered techniques (techniques/technique.h), for messages and --help.
-std::vector<std::string> techniqueNames();
 
 class SceneRenderer {
  public:
