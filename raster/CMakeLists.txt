@@ -11,6 +11,7 @@ add_library(tessera_raster STATIC
   src/target.cpp
   src/tessellator_adaptive.cpp
   src/tessellator_gpu.cpp
+  src/tessellation.cpp
   src/threading.cpp
 )
 add_library(tessera::raster ALIAS tessera_raster)

@@ -13,9 +13,9 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace tessera::detail {
 namespace {
@@ -68,6 +68,14 @@ std::pair<const Pattern*, int> patternFor(unsigned mask) {
 }
 constexpr int kChildCount[8] = {1, 2, 2, 3, 2, 3, 3, 4};
 
+struct KeyHash {
+  size_t operator()(const std::array<uint32_t, 3>& k) const {
+    uint64_t h = (uint64_t(k[0]) << 32 | k[1]) * 0x9E3779B97F4A7C15ull;
+    h ^= (h >> 29) + uint64_t(k[2]) * 0xBF58476D1CE4E5B9ull;
+    return size_t(h ^ (h >> 32));
+  }
+};
+
 uint64_t edgeKey(uint32_t a, uint32_t b) {
   if (a > b) std::swap(a, b);
   return (uint64_t(a) << 32) | b;
@@ -79,7 +87,7 @@ void fail(const std::string& what) { throw std::invalid_argument("tessellateAdap
 
 AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
                                 uint32_t vertexCount, int maxDepth, size_t maxTriangles,
-                                FunctionRef<void(uint32_t, const AdaptivePoint&)> evaluate,
+                                AdaptiveEvaluate evaluate,
                                 FunctionRef<bool(uint32_t, uint32_t)> split) {
   // --- validation ------------------------------------------------------------------------------
   if (indices.size() % 3 != 0)
@@ -100,11 +108,17 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
   auto weldOf = [&](uint32_t v) { return weld.empty() ? v : weld[v]; };
 
   AdaptiveMesh out;
+  // Points are evaluated in batches, before any decision reads them: the caller may evaluate a
+  // batch in parallel.
+  uint32_t evaluated = 0;
   auto addPoint = [&](const AdaptivePoint& p) {
-    const uint32_t id = uint32_t(out.points.size());
     out.points.push_back(p);
-    evaluate(id, out.points.back());
-    return id;
+    return uint32_t(out.points.size() - 1);
+  };
+  auto evaluateNew = [&] {
+    const uint32_t end = uint32_t(out.points.size());
+    if (end != evaluated) evaluate(out.points, evaluated, end);
+    evaluated = end;
   };
 
   // --- input vertices: one point per welded id, in ascending welded id ------------------------
@@ -129,6 +143,7 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
     p.bary[firstCorner[w]] = 1.0f;
     vertexPoint[w] = addPoint(p);
   }
+  evaluateNew();
 
   std::vector<Work> active, next, done;
   active.reserve(patchCount);
@@ -143,8 +158,9 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
   }
 
   // --- rounds ------------------------------------------------------------------------------------
-  std::map<uint64_t, bool> decision;  // by point-id pair, kept for the whole tessellation
-  std::map<std::array<uint32_t, 3>, uint32_t> edgePoint, innerPoint;  // see midpoint()
+  // Lookups only, never iterated: the hash order cannot reach the output.
+  std::unordered_map<uint64_t, bool> decision;  // by point-id pair, for the whole tessellation
+  std::unordered_map<std::array<uint32_t, 3>, uint32_t, KeyHash> edgePoint, innerPoint;
   std::vector<uint8_t> masks;
 
   // The midpoint of the sub-edge from corner i to corner j of w.
@@ -247,17 +263,27 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
         next.push_back(child);
       }
     }
+    evaluateNew();
     active.swap(next);
     out.depth = round + 1;
   }
   done.insert(done.end(), active.begin(), active.end());
 
   // --- output: by patch, then depth first in child order ---------------------------------------
-  std::sort(done.begin(), done.end(), [](const Work& a, const Work& b) {
-    return a.patch != b.patch ? a.patch < b.patch : a.path < b.path;
-  });
-  out.triangles.reserve(done.size());
-  for (const Work& w : done) {
+  // A counting sort by patch (linear), then each patch's few triangles by path.
+  std::vector<uint32_t> start(size_t(patchCount) + 1, 0);
+  for (const Work& w : done) ++start[size_t(w.patch) + 1];
+  for (uint32_t t = 0; t < patchCount; ++t) start[t + 1] += start[t];
+  std::vector<Work> sorted(done.size());
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (const Work& w : done) sorted[fill[w.patch]++] = w;
+  }
+  for (uint32_t t = 0; t < patchCount; ++t)
+    std::sort(sorted.begin() + start[t], sorted.begin() + start[t + 1],
+              [](const Work& a, const Work& b) { return a.path < b.path; });
+  out.triangles.reserve(sorted.size());
+  for (const Work& w : sorted) {
     AdaptiveTriangle t;
     t.patch = w.patch;
     t.depth = w.depth;

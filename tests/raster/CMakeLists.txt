@@ -11,6 +11,8 @@ tessera_test(test_raster
 tessera_test(test_tessellator_gpu test_tessellator_gpu.cpp)
 # The adaptive (course) tessellator: patterns, crack-freeness on welded seams, caps.
 tessera_test(test_tessellator_adaptive test_tessellator_adaptive.cpp)
+# The tessellation stage in the pipeline: tessellators through draw(), seams, the cap.
+tessera_test(test_tessellation test_tessellation.cpp)
 # Coverage against Mesa llvmpipe (skips where EGL gives no context).
 if(TARGET tessera_glref)
   tessera_test(test_llvmpipe_coverage test_llvmpipe_coverage.cpp)

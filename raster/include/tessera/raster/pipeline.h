@@ -2,7 +2,7 @@
 //
 //   input assembly     topology + indices -> triangle list             (bin.h: assembleTriangles)
 //   vertex stage       vertex functor once per referenced vertex      (here: runVertexStage)
-//   [tessellation]     optional: replaces the vertex outputs           (a Tessellation functor)
+//   [tessellation]     optional: edge factors, tessellator, domain    (tessellation.h)
 //   primitive assembly facing and zero-area culling, clipping          (clip.h, setup.h)
 //   setup              fixed-point edges, interpolation planes        (setup.h)
 //   binning            triangles into 64x64 tiles, in order           (bin.h)
@@ -40,6 +40,7 @@
 #include "tessera/raster/setup.h"
 #include "tessera/raster/state.h"
 #include "tessera/raster/target.h"
+#include "tessera/raster/tessellation.h"
 #include "tessera/raster/threading.h"
 #include "tessera/raster/trace.h"
 #include "tessera/shading/sampler.h"
@@ -55,11 +56,8 @@ struct DrawCall {
   uint32_t indexCount = 0;  // with indexType none, vertexCount vertices are drawn in order
 };
 
-/// The tessellation slot: a functor called with the vertex stage's outputs, which it may replace
-/// (add vertices, rewrite the triangle list). NoTessellation leaves them as they are.
-struct NoTessellation {
-  void operator()(VertexStageOutput&) const {}
-};
+/// No tessellation stage: the vertex stage's triangles go straight to primitive assembly.
+struct NoTessellation {};
 
 namespace detail {
 
@@ -311,6 +309,8 @@ void runVertexStage(const VS& vs, uint32_t vertexCount, VertexStageOutput& out,
 
 /// Draws. Throws std::invalid_argument for an invalid call (an index past the vertex count,
 /// attachments of different sizes, no attachment at all) before anything is written.
+/// `tess`, a Tessellation (tessellation.h), runs the tessellation stage on the triangles; its
+/// errors (a bad weld) are std::invalid_argument, also before anything is written.
 /// `trace`, when given, records the history of one pixel (trace.h).
 template <class VS, class FS, class Tess = NoTessellation, class Trace = NoTrace>
 DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const FS& fs,
@@ -327,17 +327,9 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
                     call.indices, count, call.vertexCount, vertices.triangles);
   runVertexStage(vs, call.vertexCount, vertices, scratch.referenced);
   if constexpr (!std::is_same_v<Tess, NoTessellation>) {
-    const uint32_t stride = vertices.stride;
-    tess(vertices);
-    if (vertices.stride != stride)
-      throw std::logic_error("a tessellation stage must keep the varyings' layout");
-    // The tessellation stage may have added vertices: every triangle vertex is referenced.
-    scratch.referenced.assign(vertices.position.size(), 0);
-    for (uint32_t v : vertices.triangles) {
-      if (v >= vertices.position.size())
-        throw std::logic_error("a tessellation stage produced an index past its vertices");
-      scratch.referenced[v] = 1;
-    }
+    runTessellationStage<VF>(tess, plan.assembly.convention, plan.assembly.viewport, vertices);
+    // Every generated vertex is referenced by a generated triangle.
+    scratch.referenced.assign(vertices.position.size(), 1);
   }
   detail::assembleAndBin(plan, scratch);
   DrawStats stats;
@@ -346,7 +338,7 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
   } else {
     stats = detail::runTiles<scalar::qfloat, VS>(plan, scratch, fs, trace);
   }
-  stats.triangles = vertices.triangles.size() / 3;
+  stats.triangles = vertices.triangles.size() / 3;  // after tessellation
   for (size_t c = 0; c < scratch.chunkCount; ++c) {
     stats.clipped += scratch.chunks[c].clipped;
     stats.dropped += scratch.chunks[c].dropped;

@@ -50,8 +50,10 @@
 // Exactness and determinism. Barycentric coordinates and edge parameters are dyadic (k / 2^16 at
 // depth at most 16), held as integers and converted to float exactly. The component is serial:
 // `evaluate` is called once per point in point-id order, `split` once per edge in triangle
-// order; ids and output order follow from the input alone (ordered maps, no hash
-// iteration, no threads). No floating-point arithmetic is done on positions here.
+// order; ids and output order follow from the input alone (hash maps for lookups only, never
+// iterated; no threads). The pipeline's tessellation stage (tessellation.h) evaluates each
+// round's new points in parallel through detail::tessellateAdaptive. No floating-point arithmetic
+// is done on positions here.
 #pragma once
 
 #include <cstddef>
@@ -136,11 +138,16 @@ class FunctionRef<R(Args...)> {
   R (*call_)(void*, Args...);
 };
 
-/// The algorithm, on point ids: `evaluate(id, point)` is called once per new point (ids 0, 1,
-/// 2, ... in order), `split(a, b)` once per edge with point ids a < b.
+/// Evaluates points [first, end) of `points`: called once per batch of new points (the input
+/// vertices, then each round's midpoints), before any split decision reads them.
+using AdaptiveEvaluate =
+    FunctionRef<void(const std::vector<AdaptivePoint>& points, uint32_t first, uint32_t end)>;
+
+/// The algorithm, on point ids: `evaluate` is called once per batch of new points (ids in
+/// order), `split(a, b)` once per edge with point ids a < b.
 AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
                                 uint32_t vertexCount, int maxDepth, size_t maxTriangles,
-                                FunctionRef<void(uint32_t, const AdaptivePoint&)> evaluate,
+                                AdaptiveEvaluate evaluate,
                                 FunctionRef<bool(uint32_t, uint32_t)> split);
 }  // namespace detail
 
@@ -170,14 +177,15 @@ auto tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
         std::decay_t<std::invoke_result_t<const Evaluate&, const AdaptivePoint&>>> {
   using Point = std::decay_t<std::invoke_result_t<const Evaluate&, const AdaptivePoint&>>;
   AdaptiveTessellation<Point> out;
-  auto ev = [&](uint32_t, const AdaptivePoint& p) { out.positions.push_back(evaluate(p)); };
+  auto ev = [&](const std::vector<AdaptivePoint>& points, uint32_t first, uint32_t end) {
+    for (uint32_t id = first; id < end; ++id) out.positions.push_back(evaluate(points[id]));
+  };
   auto sp = [&](uint32_t a, uint32_t b) {
     return bool(split(std::as_const(out.positions[a]), std::as_const(out.positions[b])));
   };
-  static_cast<AdaptiveMesh&>(out) =
-      detail::tessellateAdaptive(indices, weld, vertexCount, maxDepth, maxTriangles,
-                                 detail::FunctionRef<void(uint32_t, const AdaptivePoint&)>(ev),
-                                 detail::FunctionRef<bool(uint32_t, uint32_t)>(sp));
+  static_cast<AdaptiveMesh&>(out) = detail::tessellateAdaptive(
+      indices, weld, vertexCount, maxDepth, maxTriangles, detail::AdaptiveEvaluate(ev),
+      detail::FunctionRef<bool(uint32_t, uint32_t)>(sp));
   return out;
 }
 
