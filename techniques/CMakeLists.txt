@@ -29,6 +29,7 @@ add_library(tessera_techniques STATIC
   src/shaderlib.cpp
   src/lit.cpp
   src/toon.cpp
+  src/displacement.cpp
   ${_tessera_glsl_cpp}
 )
 add_library(tessera::techniques ALIAS tessera_techniques)

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "tessera/raster/target.h"
+#include "tessera/raster/tessellator_adaptive.h"
 #include "tessera/raster/threading.h"
 #include "tessera/scenes/environment.h"
 #include "tessera/scenes/render.h"
@@ -70,13 +71,24 @@ options:
   --convention vulkan|gl   window origin, fill rule and clip-space depth (default vulkan)
   --cull none|back|front   face culling (default: from each material's doubleSided)
   --linear              no sRGB anywhere: 8-bit textures are UNORM data, views write UNORM
-  --view NAME           uv, normal, depth, primitive, lod, basecolor, overdraw
+  --view NAME           uv, normal, depth, primitive, lod, basecolor, overdraw, wireframe
   --technique NAME      shading when no view is given (default lit)
   --param key=value     technique parameter, repeatable (tessera techniques lists them)
   --exposure EV         exposure for PNG output of float images (default 0)
   --env PATH            environment map for the lit technique: background and light. A lat-long
                         image (2:1, HDR/EXR/LDR), a vertical strip (1:6), a horizontal cross
                         (4:3), or six faces px,nx,py,ny,pz,nz (+X,-X,+Y,-Y,+Z,-Z) comma-separated
+  --displace PATH       height map (R, 0..1 linear; PNG 8/16-bit, EXR, ...) at TEXCOORD_0: moves
+                        every primitive with NORMAL and TEXCOORD_0 along its normal
+  --displace-scale S    object-space units per unit of height (default 0.1)
+  --displace-bias B     added to every displacement (default 0)
+  --displace-keep-normals  shade with the interpolated normals, not the displaced surface's
+  --subdivide MODE      off | adaptive:PX (edges at most PX pixels on screen) | uniform:N (every
+                        edge split N times) | gpu:OUTER,INNER[,equal|odd|even] (the GPU
+                        tessellator); default off, adaptive:4 with --displace
+  --subdivide-max-depth D      adaptive: the most rounds of splitting (default 8, at most 16)
+  --subdivide-max-triangles N  per draw; reached, a draw keeps its last whole round and a
+                        warning says so (default 4194304)
   --threads N           worker threads (default: all cores)
   --repeat N            time N frames after one warm-up; prints one JSON line on stdout
   --scalar              use the scalar reference lanes instead of SIMD (same bytes)
@@ -98,7 +110,14 @@ struct Options {
   bool scalar = false;
   bool help = false;
   std::string env;
+  std::string displace;
+  bool subdivideGiven = false;
 };
+
+scene::Displacement& displacement(Options& o) {
+  if (!o.settings.displacement) o.settings.displacement.emplace();
+  return *o.settings.displacement;
+}
 
 std::vector<float> parseFloats(const std::string& flag, const std::string& v, size_t n) {
   std::vector<float> r;
@@ -200,7 +219,7 @@ void applyOption(Options& o, const std::vector<std::string>& args, size_t& i) {
     const auto view = scene::parseView(v);
     if (!view)
       throw UsageError("--view: unknown view '" + v +
-                       "' (uv, normal, depth, primitive, lod, basecolor, overdraw)");
+                       "' (uv, normal, depth, primitive, lod, basecolor, overdraw, wireframe)");
     o.settings.view = *view;
   } else if (a == "--technique") {
     o.settings.technique = value();
@@ -227,6 +246,31 @@ void applyOption(Options& o, const std::vector<std::string>& args, size_t& i) {
     } catch (const scene::SettingsError& e) {
       throw UsageError(e.what());
     }
+  } else if (a == "--displace") {
+    o.displace = value();
+    if (o.displace.empty()) throw UsageError("--displace: expected a file name");
+  } else if (a == "--displace-scale") {
+    displacement(o).scale = parseFloat(a, value());
+  } else if (a == "--displace-bias") {
+    displacement(o).bias = parseFloat(a, value());
+  } else if (a == "--displace-keep-normals") {
+    displacement(o).keepNormals = true;
+  } else if (a == "--subdivide") {
+    const scene::Subdivision given = [&] {
+      try {
+        return scene::parseSubdivision(value());
+      } catch (const scene::SettingsError& e) {
+        throw UsageError(e.what());
+      }
+    }();
+    scene::Subdivision& sub = o.settings.subdivision;
+    sub.mode = given.mode, sub.pixels = given.pixels, sub.levels = given.levels;
+    sub.outer = given.outer, sub.inner = given.inner, sub.spacing = given.spacing;
+    o.subdivideGiven = true;
+  } else if (a == "--subdivide-max-depth") {
+    o.settings.subdivision.maxDepth = parseInt(a, value(), 0, kMaxAdaptiveDepth);
+  } else if (a == "--subdivide-max-triangles") {
+    o.settings.subdivision.maxTriangles = size_t(parseInt(a, value(), 1, 1 << 30));
   } else if (a == "-h" || a == "--help") {
     o.help = true;
   } else if (!a.empty() && a[0] == '-') {
@@ -279,8 +323,16 @@ void applySceneFile(Options& o, const std::string& path) {
     } else if (k == "description") {
       continue;
     } else if (k == "size" || k == "view" || k == "technique" || k == "convention" || k == "cull" ||
-               k == "exposure" || k == "fov" || k == "near" || k == "far" || k == "camera") {
+               k == "exposure" || k == "fov" || k == "near" || k == "far" || k == "camera" ||
+               k == "displace-scale" || k == "displace-bias" || k == "subdivide" ||
+               k == "subdivide-max-depth" || k == "subdivide-max-triangles") {
       args = {"--" + k, text()};
+    } else if (k == "displace") {
+      if (!it->is_string()) fail("must be a file name");
+      args = {"--displace", (dir / it->get<std::string>()).lexically_normal().string()};
+    } else if (k == "displace-keep-normals") {
+      if (!it->is_boolean()) fail("must be true or false");
+      if (it->get<bool>()) args = {"--displace-keep-normals"};
     } else if (k == "env") {
       // One file or six (a comma-separated string or an array), each relative to the scene file.
       std::vector<std::string> names;
@@ -484,6 +536,13 @@ void run(const Options& o) {
     for (const std::string& w : sc.warnings)
       std::fprintf(stderr, "tessera: warning: %s\n", w.c_str());
   scene::RenderSettings settings = o.settings;
+  if (!o.displace.empty()) {
+    if (!settings.displacement) settings.displacement.emplace();
+    settings.displacement->height = scene::loadHeightMap(o.displace);
+    if (!o.subdivideGiven) settings.subdivision.mode = scene::Subdivision::Mode::adaptive;
+  } else {
+    settings.displacement.reset();  // --displace-scale alone changes nothing
+  }
   // The environment lights the lit technique; views do not use it (and it is not loaded).
   if (!o.env.empty() && settings.view == scene::View::shaded)
     settings.environment =
@@ -509,6 +568,12 @@ void run(const Options& o) {
     }
   }
   writeOutput(outputImage(color, o), o.out);
+  const scene::SceneRenderer::TessellationTotals& tess = renderer.lastTessellation();
+  if (tess.cappedDraws && !o.quiet)
+    std::fprintf(stderr,
+                 "tessera: warning: %zu draw(s) reached the tessellation cap of %zu triangles "
+                 "(--subdivide-max-triangles); each kept its last whole round of splitting\n",
+                 tess.cappedDraws, settings.subdivision.maxTriangles);
   if (o.repeat) {
     std::vector<double> sorted = times;
     std::sort(sorted.begin(), sorted.end());
@@ -524,7 +589,11 @@ void run(const Options& o) {
     j["ms_median"] = ms(median);
     j["ms_min"] = ms(sorted.front());
     j["frames"] = o.repeat;
-    j["triangles"] = renderer.triangleCount();
+    j["input_triangles"] = tess.inputTriangles;
+    j["triangles"] = tess.triangles;  // rasterized: after tessellation
+    j["subdivide"] = scene::subdivisionName(settings.subdivision);
+    j["tessellation_ms"] = ms(tess.milliseconds);
+    j["tessellation_share"] = std::round(tess.milliseconds / times.back() * 1000.0) / 1000.0;
     j["w"] = o.settings.width;
     j["h"] = o.settings.height;
     j["threads"] = threadCount();

@@ -5,6 +5,7 @@ add_library(tessera_render STATIC
   src/environment.cpp
   src/render.cpp
   src/tangents.cpp
+  src/wireframe.cpp
 )
 add_library(tessera::render ALIAS tessera_render)
 target_include_directories(tessera_render PUBLIC

@@ -1,5 +1,6 @@
 #include "tessera/scenes/render.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +12,8 @@
 #include "tessera/shading/exactmath.h"
 #include "tessera/shading/glsl.h"
 #include "tessera/shading/texture_cube.h"
+#include "tessera/scenes/wireframe.h"
+#include "tessera/techniques/displacement.h"
 #include "tessera/techniques/shaderlib.h"
 #include "tessera/techniques/technique.h"
 
@@ -25,6 +28,7 @@ std::optional<View> parseView(const std::string& n) {
       {"lod", View::lod},
       {"basecolor", View::basecolor},
       {"overdraw", View::overdraw},
+      {"wireframe", View::wireframe},
   };
   auto it = names.find(n);
   if (it == names.end()) return std::nullopt;
@@ -49,8 +53,99 @@ const char* viewName(View v) {
       return "basecolor";
     case View::overdraw:
       return "overdraw";
+    case View::wireframe:
+      return "wireframe";
   }
   return "?";
+}
+
+Subdivision parseSubdivision(const std::string& text) {
+  Subdivision s;
+  const size_t colon = text.find(':');
+  const std::string mode = text.substr(0, colon);
+  const std::string arg = colon == std::string::npos ? "" : text.substr(colon + 1);
+  auto number = [&](const std::string& item, float lo, float hi) {
+    char* end = nullptr;
+    const float f = std::strtof(item.c_str(), &end);
+    if (item.empty() || *end || !std::isfinite(f) || f < lo || f > hi)
+      throw SettingsError("--subdivide " + text + ": '" + item + "' is not a number in [" +
+                          std::to_string(lo).substr(0, std::to_string(lo).find('.') + 2) + ", " +
+                          std::to_string(hi).substr(0, std::to_string(hi).find('.') + 2) + "]");
+    return f;
+  };
+  if (mode == "off" && colon == std::string::npos) {
+    s.mode = Subdivision::Mode::off;
+  } else if (mode == "adaptive") {
+    s.mode = Subdivision::Mode::adaptive;
+    s.pixels = arg.empty() ? 4.0f : number(arg, 0.25f, 100000.0f);
+  } else if (mode == "uniform") {
+    s.mode = Subdivision::Mode::uniform;
+    const float n = number(arg, 0.0f, float(kMaxAdaptiveDepth));
+    if (n != std::floor(n)) throw SettingsError("--subdivide " + text + ": N must be an integer");
+    s.levels = int(n);
+  } else if (mode == "gpu") {
+    s.mode = Subdivision::Mode::gpu;
+    std::vector<std::string> items;
+    for (size_t pos = 0;;) {
+      const size_t comma = arg.find(',', pos);
+      items.push_back(arg.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+      if (comma == std::string::npos) break;
+      pos = comma + 1;
+    }
+    if (items.size() < 2 || items.size() > 3)
+      throw SettingsError("--subdivide " + text + ": expected gpu:OUTER,INNER[,equal|odd|even]");
+    s.outer = number(items[0], 1.0f, float(kMaxTessGenLevel));
+    s.inner = number(items[1], 1.0f, float(kMaxTessGenLevel));
+    if (items.size() == 3) {
+      if (items[2] == "equal")
+        s.spacing = TessSpacing::equal;
+      else if (items[2] == "odd")
+        s.spacing = TessSpacing::fractionalOdd;
+      else if (items[2] == "even")
+        s.spacing = TessSpacing::fractionalEven;
+      else
+        throw SettingsError("--subdivide " + text + ": spacing '" + items[2] +
+                            "' is not equal, odd or even");
+    }
+  } else {
+    throw SettingsError("--subdivide: expected off, adaptive:PX, uniform:N or "
+                        "gpu:OUTER,INNER[,equal|odd|even], got '" + text + "'");
+  }
+  return s;
+}
+
+std::string subdivisionName(const Subdivision& s) {
+  auto num = [](float f) {
+    std::string t = std::to_string(f);
+    t.erase(t.find_last_not_of('0') + 1);
+    if (!t.empty() && t.back() == '.') t.pop_back();
+    return t;
+  };
+  switch (s.mode) {
+    case Subdivision::Mode::off:
+      return "off";
+    case Subdivision::Mode::adaptive:
+      return "adaptive:" + num(s.pixels);
+    case Subdivision::Mode::uniform:
+      return "uniform:" + std::to_string(s.levels);
+    case Subdivision::Mode::gpu:
+      return "gpu:" + num(s.outer) + "," + num(s.inner) + "," +
+             (s.spacing == TessSpacing::equal           ? "equal"
+              : s.spacing == TessSpacing::fractionalOdd ? "odd"
+                                                        : "even");
+  }
+  return "?";
+}
+
+std::shared_ptr<const Texture2D> loadHeightMap(const std::string& path) {
+  try {
+    return std::make_shared<const Texture2D>(Texture2D::load(path, false, true));
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    throw std::runtime_error(what.find(path) == std::string::npos
+                                 ? path + ": cannot be used as a height map (" + what + ")"
+                                 : what);
+  }
 }
 
 tessera::Sampler toSampler(const scene::Sampler& g) {
@@ -136,6 +231,10 @@ using techniques::texcoordOf;
 struct DrawData {
   const Primitive* prim = nullptr;  // the file's, or one with computed normals / tangents
   techniques::Surface surface;      // its vertices, transforms and material
+  // Tessellation: welded positions, and (where displaced) the tangent vectors per unit of uv.
+  std::vector<uint32_t> weld;
+  bool displaced = false;
+  techniques::SurfaceDerivatives derivatives;
 };
 
 techniques::VertexInputs vertexInputs(const Primitive& p) {
@@ -159,7 +258,7 @@ struct BaseVaryings {
 struct BaseVS {
   const DrawData* d;
   BaseVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
-    gl_Position = d->surface.mvp * glm::vec4(d->prim->positions[i], 1.0f);
+    gl_Position = d->surface.mvp * glm::vec4(d->surface.vertices.positions[i], 1.0f);
     return {texcoordOf(d->surface.vertices, d->surface.material.baseColor, i),
             colorOf(d->surface.vertices, i)};
   }
@@ -185,7 +284,7 @@ struct UvOnlyVaryings {
 struct BaseUvVS {
   const DrawData* d;
   UvOnlyVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
-    gl_Position = d->surface.mvp * glm::vec4(d->prim->positions[i], 1.0f);
+    gl_Position = d->surface.mvp * glm::vec4(d->surface.vertices.positions[i], 1.0f);
     return {texcoordOf(d->surface.vertices, d->surface.material.baseColor, i)};
   }
 };
@@ -220,7 +319,7 @@ struct UvVaryings {
 struct UvVS {
   const DrawData* d;
   UvVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
-    gl_Position = d->surface.mvp * glm::vec4(d->prim->positions[i], 1.0f);
+    gl_Position = d->surface.mvp * glm::vec4(d->surface.vertices.positions[i], 1.0f);
     return {texcoordOf(d->surface.vertices, 0, i)};
   }
 };
@@ -238,7 +337,7 @@ struct NormalVaryings {
 struct NormalVS {
   const DrawData* d;
   NormalVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
-    gl_Position = d->surface.mvp * glm::vec4(d->prim->positions[i], 1.0f);
+    gl_Position = d->surface.mvp * glm::vec4(d->surface.vertices.positions[i], 1.0f);
     return {techniques::worldNormalOf(d->surface, i)};
   }
 };
@@ -258,7 +357,7 @@ struct NoVaryings {
 struct PositionVS {
   const DrawData* d;
   NoVaryings<float> operator()(uint32_t i, glm::vec4& gl_Position) const {
-    gl_Position = d->surface.mvp * glm::vec4(d->prim->positions[i], 1.0f);
+    gl_Position = d->surface.mvp * glm::vec4(d->surface.vertices.positions[i], 1.0f);
     return {0.0f};
   }
 };
@@ -310,6 +409,50 @@ struct SceneRenderer::Impl {
   std::vector<PipelineState> states;
   std::vector<size_t> order;  // draw order: opaque and mask first, then blend (stable)
   uint64_t triangles = 0;
+  mutable SceneRenderer::TessellationTotals tessTotals;
+
+  /// The draw's surface after tessellation (Subdivision on).
+  techniques::TessellatedSurface tessellate(const DrawData& d, const PipelineState& st) const {
+    const Subdivision& sub = settings.subdivision;
+    techniques::Displace dom;
+    if (d.displaced && settings.displacement) {
+      dom.settings.height = {settings.displacement->height.get(), heightSampler()};
+      dom.settings.scale = settings.displacement->scale;
+      dom.settings.bias = settings.displacement->bias;
+      dom.settings.keepNormals = settings.displacement->keepNormals;
+    }
+    dom.mvp = d.surface.mvp;
+    dom.viewport = glm::vec2(float(settings.width), float(settings.height));
+    TessellationState ts;
+    ts.maxDepth = sub.maxDepth;
+    ts.maxTriangles = sub.maxTriangles;
+    ts.weld = d.weld;
+    const glm::ivec2 size(settings.width, settings.height);
+    if (sub.mode == Subdivision::Mode::gpu) {
+      ts.tessellator = Tessellator::gpu;
+      ts.innerLevel = sub.inner;
+      ts.spacing = sub.spacing;
+      return techniques::tessellateSurface(d.surface, d.prim->indices, &d.derivatives,
+                                           Tessellation<ConstantEdgeFactor, techniques::Displace>{
+                                               ts, {sub.outer}, dom},
+                                           st, size);
+    }
+    if (sub.mode == Subdivision::Mode::uniform) {
+      ts.tessellator = Tessellator::uniform;
+      ts.uniformDepth = sub.levels;
+    } else {
+      ts.tessellator = Tessellator::adaptive;
+      dom.edgePixels = sub.pixels;
+    }
+    return techniques::tessellateSurface(d.surface, d.prim->indices, &d.derivatives,
+                                         Tessellation<ScreenSpaceEdgeFactor, techniques::Displace>{
+                                             ts, {sub.pixels}, dom},
+                                         st, size);
+  }
+  static tessera::Sampler heightSampler() {
+    tessera::Sampler s;  // trilinear, repeat: heights tile like the textures they go with
+    return s;
+  }
 
   const Texture2D* texture(const TextureRef& ref, bool srgb) {
     if (!ref.valid()) return nullptr;
@@ -436,15 +579,26 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
           mt.metallicRoughness && mt.occlusion &&
           sameLookup(mat->metallicRoughnessTexture, mat->occlusionTexture);
     }
-    const bool needNormals = (shaded && technique->needs.normals) || settings.view == View::normal;
+    const bool needNormals = (shaded && technique->needs.normals) || settings.view == View::normal ||
+                             settings.view == View::wireframe;
     const bool needTangents = shaded && technique->needs.tangents && mt.normal;
     d.prim = m.prepare(item, needNormals, needTangents ? mt.normal.set : -1);
     sf.vertices = vertexInputs(*d.prim);
+    if (settings.subdivision.mode != Subdivision::Mode::off) {
+      d.weld = weldPositions(d.prim->positions);
+      // Displacement needs the file's own normals and TEXCOORD_0 (glTF's flat normals would
+      // move the faces apart).
+      d.displaced = settings.displacement && !prim.normals.empty() &&
+                    prim.texcoords[0].size() == prim.positions.size() && !prim.positions.empty();
+      if (d.displaced)
+        d.derivatives = techniques::surfaceDerivatives(d.prim->positions, d.prim->texcoords[0],
+                                                       d.prim->indices);
+    }
     // A normal map needs a tangent frame: without one (no texture coordinates to make it from),
     // the draw is shaded with its vertex normals.
     if (mt.normal && d.prim->tangents.size() != d.prim->positions.size())
       mt.normal.map.image = nullptr;
-    m.draws.push_back(d);
+    m.draws.push_back(std::move(d));
 
     PipelineState st;
     st.convention = settings.convention;
@@ -507,6 +661,9 @@ glm::vec4 SceneRenderer::clearColor() const {
   return view == View::shaded ? glm::vec4(0.05f, 0.05f, 0.06f, 1.0f) : glm::vec4(0, 0, 0, 1);
 }
 uint64_t SceneRenderer::triangleCount() const { return impl_->triangles; }
+const SceneRenderer::TessellationTotals& SceneRenderer::lastTessellation() const {
+  return impl_->tessTotals;
+}
 
 DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
                                 const Progress& progress) const {
@@ -523,20 +680,52 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
     total += m.program->drawBackground(fb);
     if (progress) progress(++done, steps);
   };
+  const bool tessellated = m.settings.subdivision.mode != Subdivision::Mode::off;
+  m.tessTotals = {};
+  // The wireframe view's edges: every draw's rasterized triangles, drawn over the frame at the end.
+  std::vector<WireframeMesh> wires;
   for (size_t k = 0; k < m.order.size(); ++k) {
     if (background && k == m.opaqueDraws) drawBackground();
     const size_t i = m.order[k];
-    const DrawData& d = m.draws[i];
+    const DrawData& file = m.draws[i];
     DrawCall call;
     call.state = m.states[i];
-    call.vertexCount = uint32_t(d.prim->positions.size());
+    // Tessellation replaces the draw's vertices and triangles by the generated ones.
+    std::optional<techniques::TessellatedSurface> generated;
+    DrawData tessellatedDraw;
+    const DrawData* dp = &file;
+    std::span<const uint32_t> indices = file.prim->indices;
+    m.tessTotals.inputTriangles += indices.size() / 3;
+    if (tessellated) {
+      const auto t0 = std::chrono::steady_clock::now();
+      generated = m.tessellate(file, call.state);
+      m.tessTotals.milliseconds +=
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (generated->stats.capped) ++m.tessTotals.cappedDraws;
+      tessellatedDraw.prim = file.prim;
+      tessellatedDraw.surface = generated->surface;
+      dp = &tessellatedDraw;
+      indices = generated->indices;
+      call.primitiveIds = generated->primitiveIds.data();
+    }
+    m.tessTotals.triangles += indices.size() / 3;
+    const DrawData& d = *dp;
+    call.vertexCount = uint32_t(d.surface.vertices.positions.size());
     call.indexType = IndexType::u32;
-    call.indices = d.prim->indices.data();
-    call.indexCount = uint32_t(d.prim->indices.size());
+    call.indices = indices.data();
+    call.indexCount = uint32_t(indices.size());
+    if (view == View::wireframe) {
+      WireframeMesh w;
+      w.clip.resize(d.surface.vertices.positions.size());
+      for (size_t v = 0; v < w.clip.size(); ++v)
+        w.clip[v] = d.surface.mvp * glm::vec4(d.surface.vertices.positions[v], 1.0f);
+      w.indices.assign(indices.begin(), indices.end());
+      wires.push_back(std::move(w));
+    }
     DrawStats s;
     switch (view) {
       case View::basecolor:
-        if (d.prim->colors.empty()) {
+        if (d.surface.vertices.colors.empty()) {
           s = draw(call, fb, BaseUvVS{&d}, BaseColorNoVertexColorFS{&d});
         } else {
           s = draw(call, fb, BaseVS{&d}, BaseColorFS{&d});
@@ -549,6 +738,7 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
         s = draw(call, fb, UvVS{&d}, UvFS{});
         break;
       case View::normal:
+      case View::wireframe:
         s = draw(call, fb, NormalVS{&d}, NormalFS{});
         break;
       case View::depth:
@@ -567,6 +757,9 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
     total += s;
     if (progress) progress(++done, steps);
   }
+  if (view == View::wireframe)
+    for (const WireframeMesh& w : wires)
+      drawWireframe(color, depth, w, m.settings.convention, glm::vec4(1.0f));
   if (background && m.opaqueDraws == m.order.size()) drawBackground();
   return total;
 }

@@ -54,6 +54,9 @@ struct DrawCall {
   IndexType indexType = IndexType::none;
   const void* indices = nullptr;
   uint32_t indexCount = 0;  // with indexType none, vertexCount vertices are drawn in order
+  /// gl_PrimitiveID per assembled triangle (a triangle list drawn after tessellation: each
+  /// triangle's patch), or null: the triangle's index.
+  const uint32_t* primitiveIds = nullptr;
 };
 
 /// No tessellation stage: the vertex stage's triangles go straight to primitive assembly.
@@ -325,6 +328,11 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
   vertices.primitiveId.clear();
   assembleTriangles(call.state.topology, call.state.raster.provokingVertex, call.indexType,
                     call.indices, count, call.vertexCount, vertices.triangles);
+  if (call.primitiveIds) {
+    if (call.state.topology != Topology::triangleList)
+      throw std::invalid_argument("draw: primitiveIds need a triangle list");
+    vertices.primitiveId.assign(call.primitiveIds, call.primitiveIds + vertices.triangles.size() / 3);
+  }
   runVertexStage(vs, call.vertexCount, vertices, scratch.referenced);
   if constexpr (!std::is_same_v<Tess, NoTessellation>) {
     runTessellationStage<VF>(tess, plan.assembly.convention, plan.assembly.viewport, vertices);

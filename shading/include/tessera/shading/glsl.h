@@ -101,7 +101,7 @@ template <lane_float T>
 inline T sign(T x) {
   return select(x > T(0.0f), T(1.0f), select(x < T(0.0f), T(-1.0f), T(0.0f)));
 }
-template <lane_float T>
+template <shader_float T>
 inline T inversesqrt(T x) {
   return T(1.0f) / sqrt(x);
 }

@@ -13,6 +13,11 @@
 //   basecolor  baseColorFactor x base colour texture x COLOR_0, opaque, RGBA8 sRGB
 //   overdraw   covered fragments per pixel before the depth test (render() leaves the counts in
 //              R of an RGBA32F target; overdrawColor() maps them to the documented ramp)
+//   wireframe  the normal view with the rasterized triangles' edges over it: one pixel wide,
+//              white, where the edge is not behind the surface (drawWireframe)
+// Tessellation (RenderSettings::subdivision, the CLI's --subdivide) replaces each draw's
+// triangles by generated ones before any view or technique sees them, displaced by a height map
+// when RenderSettings::displacement is set (techniques/displacement.h, docs/tessellation.md).
 // Without a view, the technique RenderSettings::technique names shades into an RGBA32F target
 // (linear light): one of the registry's (techniques/technique.h; `tessera techniques` lists them,
 // docs/techniques.md), with RenderSettings::params checked against its parameters. The default,
@@ -32,6 +37,7 @@
 #include "tessera/raster/pipeline.h"
 #include "tessera/raster/state.h"
 #include "tessera/raster/target.h"
+#include "tessera/raster/tessellator_gpu.h"
 #include "tessera/scenes/camera.h"
 #include "tessera/scenes/scene.h"
 #include "tessera/shading/sampler.h"
@@ -42,10 +48,38 @@ namespace tessera::scene {
 
 struct Environment;
 
-enum class View { shaded, uv, normal, depth, primitive, lod, basecolor, overdraw };
+enum class View { shaded, uv, normal, depth, primitive, lod, basecolor, overdraw, wireframe };
 /// "uv", "normal", ...; nullopt for an unknown name.
 std::optional<View> parseView(const std::string& name);
 const char* viewName(View v);
+
+/// How draws are tessellated (the CLI's --subdivide and --subdivide-max-depth).
+struct Subdivision {
+  enum class Mode { off, adaptive, uniform, gpu };
+  Mode mode = Mode::off;
+  float pixels = 4.0f;  ///< adaptive: the longest edge on screen, in pixels
+  int levels = 1;       ///< uniform: rounds of splitting every edge
+  float outer = 1.0f, inner = 1.0f;  ///< gpu: the levels
+  TessSpacing spacing = TessSpacing::equal;
+  int maxDepth = 8;  ///< adaptive: the most rounds
+  size_t maxTriangles = size_t(1) << 22;  ///< per draw (the stage's cap)
+};
+/// Parses off, adaptive:PX, uniform:N, gpu:OUTER,INNER[,equal|odd|even]; throws SettingsError
+/// naming what is wrong.
+Subdivision parseSubdivision(const std::string& text);
+/// The text parseSubdivision reads back.
+std::string subdivisionName(const Subdivision& s);
+
+/// A height map for displacement: R in 0..1, linear; p' = p + (h * scale + bias) * n.
+struct Displacement {
+  std::shared_ptr<const Texture2D> height;
+  float scale = 0.1f;
+  float bias = 0.0f;
+  bool keepNormals = false;  ///< keep the interpolated normals instead of the displaced surface's
+};
+/// Loads a height map (grey or colour, 8/16-bit PNG, EXR, ...; R is used, as linear data) with
+/// its mip chain. Throws std::runtime_error naming the file and the problem.
+std::shared_ptr<const Texture2D> loadHeightMap(const std::string& path);
 
 struct RenderSettings {
   int32_t width = 1280, height = 720;
@@ -60,6 +94,9 @@ struct RenderSettings {
   /// The lit technique's environment (environment.h): background and image-based light. Null:
   /// the directional light and constant ambient term. Views do not use it.
   std::shared_ptr<const Environment> environment;
+  Subdivision subdivision;
+  /// Applied to every primitive with NORMAL and TEXCOORD_0 when subdivision is on.
+  std::optional<Displacement> displacement;
 };
 
 /// The sampler a glTF sampler describes (undefined filters: linear, trilinear).
@@ -106,6 +143,15 @@ class SceneRenderer {
   std::vector<PreparedDraw> preparedDraws() const;
   /// The frame's clear colour (linear).
   glm::vec4 clearColor() const;
+
+  /// What the tessellation stage did in the last frame render() drew.
+  struct TessellationTotals {
+    uint64_t inputTriangles = 0;  ///< the scene's triangles
+    uint64_t triangles = 0;       ///< rasterized: after tessellation
+    double milliseconds = 0;      ///< the stage's wall time (vertex stage on attributes included)
+    size_t cappedDraws = 0;       ///< draws that reached Subdivision::maxTriangles
+  };
+  const TessellationTotals& lastTessellation() const;
 
   /// Renders one frame into targets of the settings' size: clear, then every draw.
   DrawStats render(ColorTarget& color, DepthTarget& depth, const Progress& progress = {}) const;
