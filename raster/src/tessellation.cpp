@@ -41,6 +41,13 @@ float windowLength(const TessEdge& e) {
   };
   if (!clipTo(nearDistance)) return 0.0f;
   if (!clipTo([](const glm::vec4& p) { return p.w - kMinW; })) return 0.0f;
+  // The guard band: the frustum widened to twice the viewport each way. Geometry beside or
+  // behind the camera, projected, is arbitrarily long; measuring only what can reach the screen
+  // keeps it from being split to the maximum depth.
+  if (!clipTo([](const glm::vec4& p) { return 2.0f * p.w - p.x; })) return 0.0f;
+  if (!clipTo([](const glm::vec4& p) { return 2.0f * p.w + p.x; })) return 0.0f;
+  if (!clipTo([](const glm::vec4& p) { return 2.0f * p.w - p.y; })) return 0.0f;
+  if (!clipTo([](const glm::vec4& p) { return 2.0f * p.w + p.y; })) return 0.0f;
   if (!(a.w > 0.0f) || !(b.w > 0.0f)) return 0.0f;  // clipped onto w = kMinW within rounding
   const float ax = a.x / a.w * (0.5f * e.viewport.width),
               ay = a.y / a.w * (0.5f * e.viewport.height);

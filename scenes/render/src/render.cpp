@@ -9,10 +9,10 @@
 
 #include "tessera/scenes/environment.h"
 #include "tessera/scenes/tangents.h"
+#include "tessera/scenes/wireframe.h"
 #include "tessera/shading/exactmath.h"
 #include "tessera/shading/glsl.h"
 #include "tessera/shading/texture_cube.h"
-#include "tessera/scenes/wireframe.h"
 #include "tessera/techniques/displacement.h"
 #include "tessera/techniques/shaderlib.h"
 #include "tessera/techniques/technique.h"
@@ -88,7 +88,8 @@ Subdivision parseSubdivision(const std::string& text) {
     std::vector<std::string> items;
     for (size_t pos = 0;;) {
       const size_t comma = arg.find(',', pos);
-      items.push_back(arg.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+      items.push_back(
+          arg.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
       if (comma == std::string::npos) break;
       pos = comma + 1;
     }
@@ -108,8 +109,10 @@ Subdivision parseSubdivision(const std::string& text) {
                             "' is not equal, odd or even");
     }
   } else {
-    throw SettingsError("--subdivide: expected off, adaptive:PX, uniform:N or "
-                        "gpu:OUTER,INNER[,equal|odd|even], got '" + text + "'");
+    throw SettingsError(
+        "--subdivide: expected off, adaptive:PX, uniform:N or "
+        "gpu:OUTER,INNER[,equal|odd|even], got '" +
+        text + "'");
   }
   return s;
 }
@@ -432,10 +435,9 @@ struct SceneRenderer::Impl {
       ts.tessellator = Tessellator::gpu;
       ts.innerLevel = sub.inner;
       ts.spacing = sub.spacing;
-      return techniques::tessellateSurface(d.surface, d.prim->indices, &d.derivatives,
-                                           Tessellation<ConstantEdgeFactor, techniques::Displace>{
-                                               ts, {sub.outer}, dom},
-                                           st, size);
+      return techniques::tessellateSurface(
+          d.surface, d.prim->indices, &d.derivatives,
+          Tessellation<ConstantEdgeFactor, techniques::Displace>{ts, {sub.outer}, dom}, st, size);
     }
     if (sub.mode == Subdivision::Mode::uniform) {
       ts.tessellator = Tessellator::uniform;
@@ -444,10 +446,9 @@ struct SceneRenderer::Impl {
       ts.tessellator = Tessellator::adaptive;
       dom.edgePixels = sub.pixels;
     }
-    return techniques::tessellateSurface(d.surface, d.prim->indices, &d.derivatives,
-                                         Tessellation<ScreenSpaceEdgeFactor, techniques::Displace>{
-                                             ts, {sub.pixels}, dom},
-                                         st, size);
+    return techniques::tessellateSurface(
+        d.surface, d.prim->indices, &d.derivatives,
+        Tessellation<ScreenSpaceEdgeFactor, techniques::Displace>{ts, {sub.pixels}, dom}, st, size);
   }
   static tessera::Sampler heightSampler() {
     tessera::Sampler s;  // trilinear, repeat: heights tile like the textures they go with
@@ -579,8 +580,8 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
           mt.metallicRoughness && mt.occlusion &&
           sameLookup(mat->metallicRoughnessTexture, mat->occlusionTexture);
     }
-    const bool needNormals = (shaded && technique->needs.normals) || settings.view == View::normal ||
-                             settings.view == View::wireframe;
+    const bool needNormals = (shaded && technique->needs.normals) ||
+                             settings.view == View::normal || settings.view == View::wireframe;
     const bool needTangents = shaded && technique->needs.tangents && mt.normal;
     d.prim = m.prepare(item, needNormals, needTangents ? mt.normal.set : -1);
     sf.vertices = vertexInputs(*d.prim);

@@ -331,7 +331,8 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
   if (call.primitiveIds) {
     if (call.state.topology != Topology::triangleList)
       throw std::invalid_argument("draw: primitiveIds need a triangle list");
-    vertices.primitiveId.assign(call.primitiveIds, call.primitiveIds + vertices.triangles.size() / 3);
+    vertices.primitiveId.assign(call.primitiveIds,
+                                call.primitiveIds + vertices.triangles.size() / 3);
   }
   runVertexStage(vs, call.vertexCount, vertices, scratch.referenced);
   if constexpr (!std::is_same_v<Tess, NoTessellation>) {

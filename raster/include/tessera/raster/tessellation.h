@@ -112,9 +112,11 @@ struct TessEdge {
   Viewport viewport;
 };
 
-/// The edge's length in pixels on screen: the part of it in front of the near plane, projected
-/// by the viewport transform. 0 when it lies wholly behind the near plane; symmetric in the two
-/// ends (bit for bit); NaN ends give 0.
+/// The edge's length in pixels on screen: the part of it in front of the near plane and inside
+/// the guard band (the frustum widened to twice the viewport each way: |x|, |y| <= 2w), projected
+/// by the viewport transform. 0 when no part is there (an edge wholly off screen is not split:
+/// still crack-free, the decision being the edge's alone); symmetric in the two ends (bit for
+/// bit); NaN ends give 0.
 float windowLength(const TessEdge& e);
 
 /// Adaptive subdivision by screen size: an edge is split while it is longer than targetPixels.

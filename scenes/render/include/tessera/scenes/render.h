@@ -57,11 +57,11 @@ const char* viewName(View v);
 struct Subdivision {
   enum class Mode { off, adaptive, uniform, gpu };
   Mode mode = Mode::off;
-  float pixels = 4.0f;  ///< adaptive: the longest edge on screen, in pixels
-  int levels = 1;       ///< uniform: rounds of splitting every edge
+  float pixels = 4.0f;               ///< adaptive: the longest edge on screen, in pixels
+  int levels = 1;                    ///< uniform: rounds of splitting every edge
   float outer = 1.0f, inner = 1.0f;  ///< gpu: the levels
   TessSpacing spacing = TessSpacing::equal;
-  int maxDepth = 8;  ///< adaptive: the most rounds
+  int maxDepth = 8;                       ///< adaptive: the most rounds
   size_t maxTriangles = size_t(1) << 22;  ///< per draw (the stage's cap)
 };
 /// Parses off, adaptive:PX, uniform:N, gpu:OUTER,INNER[,equal|odd|even]; throws SettingsError
