@@ -455,3 +455,116 @@ TEST(cli, EnvironmentIsTheBackgroundAndSceneFilesNameItRelatively) {
   EXPECT_GT(top[2], 0.2f) << "blue of the sky at the top centre";
   EXPECT_GT(top[2], top[0]) << "the sky is blue";
 }
+
+// Tessellation and displacement from the command line (docs/tessellation.md). The triangle
+// counts are hand-worked: uniform:N makes 4^N triangles of each; the GPU tessellator with every
+// level 4 (equal spacing) makes 24 (an outer ring of 12 segments against an inner ring of 6, 18
+// triangles, then 6 around the centre point); BoxTextured has 12 triangles.
+TEST(cli, SubdivisionAndDisplacement) {
+  TempDir dir;
+  const std::string heights =
+      std::string(TESSERA_SOURCE_DIR) + "/scenes/assets/heightmaps/cobblestones.png";
+  const std::string out = dir / "out.png";
+  // Bad arguments: exit 2, nothing written.
+  struct Case {
+    std::vector<std::string> args;
+    const char* message;
+  } bad[] = {
+      {{"--subdivide", "adaptive:0"}, "--subdivide adaptive:0"},
+      {{"--subdivide", "gpu:3"}, "gpu:OUTER,INNER"},
+      {{"--subdivide", "gpu:3,2,weird"}, "spacing 'weird'"},
+      {{"--subdivide", "gpu:65,2"}, "'65' is not a number in [1.0, 64.0]"},
+      {{"--subdivide", "uniform:1.5"}, "N must be an integer"},
+      {{"--subdivide", "loop"}, "expected off, adaptive:PX, uniform:N"},
+      {{"--subdivide-max-depth", "17"}, "--subdivide-max-depth"},
+      {{"--displace-scale", "x"}, "--displace-scale"},
+  };
+  std::vector<std::vector<std::string>> all;
+  for (const Case& c : bad) {
+    std::vector<std::string> args = {"render", kBox, "-o", out};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    all.push_back(args);
+  }
+  // Height maps that cannot be read: exit 1, naming the file.
+  const std::string junk = dir.write("junk.png", "not a png at all");
+  all.push_back({"render", kBox, "-o", out, "--displace", dir / "nowhere.png"});
+  all.push_back({"render", kBox, "-o", out, "--displace", junk});
+  const std::vector<Result> results = runAll(all);
+  for (size_t i = 0; i < std::size(bad); ++i) {
+    EXPECT_EQ(results[i].status, 2) << bad[i].message << ": " << results[i].err;
+    EXPECT_CONTAINS(results[i].err, bad[i].message);
+  }
+  for (size_t i = std::size(bad); i < all.size(); ++i) {
+    EXPECT_EQ(results[i].status, 1) << results[i].err;
+    EXPECT_CONTAINS(results[i].err, all[i].back());
+  }
+  EXPECT_FALSE(fs::exists(out));
+
+  // The counts, the cap and its warning, the default with --displace.
+  auto repeat = [&](std::vector<std::string> extra, const std::string& name) {
+    std::vector<std::string> args = {"render", kBox,     "--size", "96x64", "--repeat",
+                                     "1",      "--view", "normal", "-o",    dir / name};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  const std::vector<Result> runs = runAll({
+      repeat({"--subdivide", "uniform:2"}, "u2.png"),
+      repeat({"--subdivide", "gpu:4,4,equal"}, "gpu.png"),
+      repeat({"--subdivide", "uniform:4", "--subdivide-max-triangles", "100"}, "cap.png"),
+      repeat({"--displace", heights}, "displaced.png"),
+      repeat({}, "plain.png"),
+  });
+  for (const Result& r : runs) ASSERT_EQ(r.status, 0) << r.err;
+  const json u2 = json::parse(runs[0].out), gpu = json::parse(runs[1].out),
+             cap = json::parse(runs[2].out), disp = json::parse(runs[3].out),
+             plain = json::parse(runs[4].out);
+  EXPECT_EQ(u2["input_triangles"], 12);
+  EXPECT_EQ(u2["triangles"], 12 * 16);
+  EXPECT_EQ(u2["subdivide"], "uniform:2");
+  EXPECT_EQ(gpu["triangles"], 12 * 24);
+  EXPECT_EQ(cap["triangles"], 12 * 4) << "the last whole round under the cap: one split";
+  EXPECT_CONTAINS(runs[2].err, "reached the tessellation cap of 100 triangles");
+  EXPECT_TRUE(runs[0].err.find("cap") == std::string::npos) << runs[0].err;
+  EXPECT_EQ(disp["subdivide"], "adaptive:4");
+  EXPECT_GT(disp["triangles"].get<int>(), 1000);
+  EXPECT_EQ(plain["triangles"], 12);
+  EXPECT_EQ(plain["subdivide"], "off");
+  EXPECT_GE(plain["tessellation_ms"].get<double>(), 0.0);
+  EXPECT_NE(readText(dir / "displaced.png"), readText(dir / "plain.png"));
+}
+
+// --view wireframe is the normal view with white one-pixel edges over it: every pixel is either
+// the normal view's or white (the normal view cannot be white: unit normals), and the subdivided
+// box shows more edge pixels than the plain one.
+TEST(cli, WireframeIsTheNormalViewWithWhiteEdges) {
+  TempDir dir;
+  auto args = [&](const std::string& view, const std::string& sub, const std::string& name) {
+    return std::vector<std::string>{"render", kBox,          "--size", "128x96", "--view",
+                                    view,     "--subdivide", sub,      "-o",     dir / name};
+  };
+  const std::vector<Result> r =
+      runAll({args("normal", "uniform:2", "n.png"), args("wireframe", "uniform:2", "w.png"),
+              args("wireframe", "off", "w0.png")});
+  for (const Result& x : r) ASSERT_EQ(x.status, 0) << x.err;
+  const tessera::scene::Image n = readImage(dir / "n.png"), w = readImage(dir / "w.png"),
+                              w0 = readImage(dir / "w0.png");
+  ASSERT_EQ(n.data.size(), w.data.size());
+  const int c = n.channels;
+  auto white = [&](const tessera::scene::Image& im, size_t p) {
+    return im.data[p * size_t(c)] == 255 && im.data[p * size_t(c) + 1] == 255 &&
+           im.data[p * size_t(c) + 2] == 255;
+  };
+  size_t edges = 0, edges0 = 0, others = 0;
+  for (size_t p = 0; p < size_t(n.width) * size_t(n.height); ++p) {
+    EXPECT_FALSE(white(n, p));
+    if (white(w, p)) {
+      ++edges;
+    } else {
+      others += std::memcmp(&n.data[p * size_t(c)], &w.data[p * size_t(c)], size_t(c)) != 0;
+    }
+    edges0 += white(w0, p);
+  }
+  EXPECT_EQ(others, 0u) << "pixels off the edges must be the normal view's";
+  EXPECT_GT(edges0, 50u);
+  EXPECT_GT(edges, 2 * edges0);
+}
