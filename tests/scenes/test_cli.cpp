@@ -463,7 +463,7 @@ TEST(cli, EnvironmentIsTheBackgroundAndSceneFilesNameItRelatively) {
 TEST(cli, SubdivisionAndDisplacement) {
   TempDir dir;
   const std::string heights =
-      std::string(TESSERA_SOURCE_DIR) + "/scenes/assets/heightmaps/cobblestones.png";
+      std::string(TESSERA_SOURCE_DIR) + "/scenes/generated/cobblestones.png";
   const std::string out = dir / "out.png";
   // Bad arguments: exit 2, nothing written.
   struct Case {

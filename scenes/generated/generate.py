@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""Writes the project's own test assets in this folder (nothing here comes from elsewhere):
+
+  cobblestones.png   512x512 16-bit grey height map: 16 x 16 jittered stones, domed, 0 between
+                     them; tiles seamlessly (the cells wrap).
+  UvSphere.gltf/.bin a unit UV sphere, 64 segments x 32 rings, as exporters write one: the seam
+                     column duplicated at u = 0 and u = 1 and every pole vertex duplicated per
+                     segment; NORMAL, TEXCOORD_0 = (2 phi / 2 pi, theta / pi) so the height map's
+                     texels are square on the equator; one grey-brown material.
+
+Run: python3 scenes/generated/generate.py (needs oiiotool for the PNG). Deterministic.
+"""
+import base64, json, math, os, random, struct, subprocess, tempfile
+
+here = os.path.dirname(os.path.abspath(__file__))
+
+
+def cobblestones(path, n=512, cells=16, seed=7):
+    rnd = random.Random(seed)
+    pts = {}
+    for j in range(cells):
+        for i in range(cells):
+            pts[(i, j)] = ((i + 0.5 + rnd.uniform(-0.25, 0.25)) / cells,
+                           (j + 0.5 + rnd.uniform(-0.25, 0.25)) / cells, rnd.uniform(0.7, 1.0))
+    rows = []
+    for y in range(n):
+        row = bytearray()
+        v = (y + 0.5) / n
+        for x in range(n):
+            u = (x + 0.5) / n
+            ci, cj = int(u * cells), int(v * cells)
+            d = []
+            for dj in (-1, 0, 1):
+                for di in (-1, 0, 1):
+                    px, py, hh = pts[((ci + di) % cells, (cj + dj) % cells)]
+                    dx = (u - px + 0.5) % 1 - 0.5
+                    dy = (v - py + 0.5) % 1 - 0.5
+                    d.append((math.hypot(dx, dy), hh))
+            d.sort()
+            edge = (d[1][0] - d[0][0]) * cells
+            h = d[0][1] * min(1.0, edge * 3.0) ** 0.5
+            row += struct.pack('>H', int(max(0.0, min(1.0, h)) * 65535))
+        rows.append(bytes(row))
+    with tempfile.TemporaryDirectory() as t:
+        pgm = os.path.join(t, 'h.pgm')
+        with open(pgm, 'wb') as f:
+            f.write(b'P5\n%d %d\n65535\n' % (n, n) + b''.join(rows))
+        subprocess.run(['oiiotool', pgm, '-d', 'uint16', '-o', path], check=True)
+
+
+def sphere(path, segments=64, rings=32):
+    pos, nor, uv, idx = [], [], [], []
+    for r in range(rings + 1):
+        for s in range(segments + 1):
+            theta = math.pi * r / rings
+            phi = 2 * math.pi * (s % segments) / segments  # the seam column repeats s = 0 exactly
+            n = (math.sin(theta) * math.cos(phi), math.cos(theta), math.sin(theta) * math.sin(phi))
+            if r == 0:
+                n = (0.0, 1.0, 0.0)
+            if r == rings:
+                n = (0.0, -1.0, 0.0)
+            pos.append(n)
+            nor.append(n)
+            uv.append((2.0 * s / segments, r / rings))
+    at = lambda r, s: r * (segments + 1) + s
+    for r in range(rings):
+        for s in range(segments):
+            # Counter-clockwise seen from outside (+y up, u growing eastwards seen from above).
+            if r != 0:
+                idx += [at(r, s), at(r, s + 1), at(r + 1, s)]
+            if r != rings - 1:
+                idx += [at(r, s + 1), at(r + 1, s + 1), at(r + 1, s)]
+    f3 = b''.join(struct.pack('<3f', *p) for p in pos)
+    n3 = b''.join(struct.pack('<3f', *p) for p in nor)
+    t2 = b''.join(struct.pack('<2f', *p) for p in uv)
+    ix = b''.join(struct.pack('<I', i) for i in idx)
+    blob = f3 + n3 + t2 + ix
+    count = len(pos)
+    views = [(0, len(f3)), (len(f3), len(n3)), (len(f3) + len(n3), len(t2)),
+             (len(f3) + len(n3) + len(t2), len(ix))]
+    gltf = {
+        'asset': {'version': '2.0', 'generator': 'tessera scenes/generated/generate.py'},
+        'buffers': [{'byteLength': len(blob), 'uri': 'UvSphere.bin'}],
+        'bufferViews': [{'buffer': 0, 'byteOffset': o, 'byteLength': l} for o, l in views],
+        'accessors': [
+            {'bufferView': 0, 'componentType': 5126, 'count': count, 'type': 'VEC3',
+             'min': [-1, -1, -1], 'max': [1, 1, 1]},
+            {'bufferView': 1, 'componentType': 5126, 'count': count, 'type': 'VEC3'},
+            {'bufferView': 2, 'componentType': 5126, 'count': count, 'type': 'VEC2'},
+            {'bufferView': 3, 'componentType': 5125, 'count': len(idx), 'type': 'SCALAR'},
+        ],
+        'materials': [{'name': 'stone', 'pbrMetallicRoughness': {
+            'baseColorFactor': [0.62, 0.55, 0.47, 1.0], 'metallicFactor': 0.0,
+            'roughnessFactor': 0.8}}],
+        'meshes': [{'name': 'UvSphere', 'primitives': [{
+            'attributes': {'POSITION': 0, 'NORMAL': 1, 'TEXCOORD_0': 2}, 'indices': 3,
+            'material': 0}]}],
+        'nodes': [{'mesh': 0, 'name': 'UvSphere'}],
+        'scenes': [{'nodes': [0]}],
+        'scene': 0,
+    }
+    with open(path + '.bin', 'wb') as f:
+        f.write(blob)
+    with open(path + '.gltf', 'w') as f:
+        json.dump(gltf, f, indent=1)
+        f.write('\n')
+
+
+if __name__ == '__main__':
+    cobblestones(os.path.join(here, 'cobblestones.png'))
+    sphere(os.path.join(here, 'UvSphere'))
