@@ -2,7 +2,7 @@
 # its header, and the registry that names them (docs/techniques.md). Between raster/ and scenes/:
 # scenes use it, it never includes scenes.
 set(_tessera_glsl_dir ${CMAKE_CURRENT_SOURCE_DIR}/include/tessera/techniques)
-set(_tessera_glsl background.vert background.frag lit.vert lit.frag toon.frag)
+set(_tessera_glsl background.vert background.frag lit.vert lit.frag toon.frag displacement.tese)
 
 # Each GLSL file becomes a string (tessera::techniques::glsl::<stem>_<ext>), `#include "x"` lines
 # replaced by the file x beside it, so the GL harness compiles what a student reads.
