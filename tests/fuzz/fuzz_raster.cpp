@@ -14,6 +14,9 @@
 //   - a pixel (colour or depth) outside the viewport & scissor & target rectangle changed;
 //   - without blending, two written colour pixels differ (the fragment colour is constant);
 //   - the two runs differ in any byte (tessera promises the same bytes either way).
+// The input's last bytes may add a tessellation stage (tessellation.h): adaptive, uniform or gpu
+// with fuzzed targets and levels (NaN and infinities too), small depths and caps; the same
+// invariants hold, and the stage must neither throw for a valid call nor read out of bounds.
 // ASan and UBSan (the build's -fsanitize=address,undefined) catch the rest.
 #include <fuzzer/FuzzedDataProvider.h>
 
@@ -174,12 +177,25 @@ struct Outcome {
   DrawStats stats;
 };
 
+// The tessellation stage a draw runs with (none: mode 0).
+struct FuzzTessellation {
+  int mode = 0;  // 0 none, 1 adaptive, 2 uniform, 3 gpu
+  Tessellation<ScreenSpaceEdgeFactor> screen;
+  Tessellation<ConstantEdgeFactor> constant;
+};
+
 template <class FS>
-Outcome runDraw(const DrawCall& call, Targets& t, const VertexShader& vs, bool simd) {
+Outcome runDraw(const DrawCall& call, Targets& t, const VertexShader& vs, bool simd,
+                const FuzzTessellation& tess) {
   setSimdEnabled(simd);
   Outcome o;
   try {
-    o.stats = draw(call, t.fb(), vs, FS{});
+    if (tess.mode == 0)
+      o.stats = draw(call, t.fb(), vs, FS{});
+    else if (tess.mode == 3)
+      o.stats = draw(call, t.fb(), vs, FS{}, tess.constant);
+    else
+      o.stats = draw(call, t.fb(), vs, FS{}, tess.screen);
   } catch (const std::invalid_argument& e) {
     o.threw = true;
     o.message = e.what();
@@ -351,6 +367,28 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   call.indexCount = uint32_t(indices.size());
   const bool simdFirst = in.ConsumeBool();
+  // Last, so that inputs made before the stage existed still decode as they did (no stage).
+  FuzzTessellation tess;
+  tess.mode = in.ConsumeIntegralInRange<int>(0, 3);
+  if (tess.mode) {
+    TessellationState ts;
+    ts.tessellator = tess.mode == 1   ? Tessellator::adaptive
+                     : tess.mode == 2 ? Tessellator::uniform
+                                      : Tessellator::gpu;
+    ts.maxDepth = in.ConsumeIntegralInRange<int>(0, 5);
+    ts.uniformDepth = in.ConsumeIntegralInRange<int>(0, 4);
+    ts.maxTriangles = in.ConsumeIntegralInRange<size_t>(0, 20000);
+    ts.spacing = TessSpacing(in.ConsumeIntegralInRange<int>(0, 2));
+    ts.innerLevel = fuzzFloat(in, 0.25f, 8);
+    tess.screen.state = tess.constant.state = ts;
+    tess.screen.edgeFactor.targetPixels = fuzzFloat(in, 0.5f, 0);
+    tess.constant.edgeFactor.level = fuzzFloat(in, 0.25f, 8);
+    if (gVerbose)
+      std::fprintf(stderr, "tessellation mode %d depth %d/%d cap %zu target %g level %g inner %g\n",
+                   tess.mode, ts.maxDepth, ts.uniformDepth, ts.maxTriangles,
+                   double(tess.screen.edgeFactor.targetPixels),
+                   double(tess.constant.edgeFactor.level), double(ts.innerLevel));
+  }
   if (gVerbose)
     describe(w, h, format, hasColor, hasDepth, depthSizeDiffers, depthClear, call, positions,
              indices);
@@ -405,10 +443,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   };
   const VertexShader vs{positions.data()};
   Targets a = makeTargets(), b = makeTargets();
-  const Outcome oa = simdFirst ? runDraw<ConstantColor>(call, a, vs, true)
-                               : runDraw<ConstantColorInOrder>(call, a, vs, false);
-  const Outcome ob = simdFirst ? runDraw<ConstantColorInOrder>(call, b, vs, false)
-                               : runDraw<ConstantColor>(call, b, vs, true);
+  const Outcome oa = simdFirst ? runDraw<ConstantColor>(call, a, vs, true, tess)
+                               : runDraw<ConstantColorInOrder>(call, a, vs, false, tess);
+  const Outcome ob = simdFirst ? runDraw<ConstantColorInOrder>(call, b, vs, false, tess)
+                               : runDraw<ConstantColor>(call, b, vs, true, tess);
   setSimdEnabled(true);
   if (gVerbose) {
     const DrawStats& d = oa.stats;
