@@ -14,3 +14,14 @@ endif()
 
 add_executable(bench_memory bench_memory.cpp)
 target_link_libraries(bench_memory PRIVATE tessera_raster)
+
+# The tessellation stage alone (tessellateSurface with displacement) and displaced frames
+# (SceneRenderer, when scenes/ is built): generated triangles per second, ns per triangle.
+add_executable(bench_tessellation bench_tessellation.cpp)
+target_link_libraries(bench_tessellation PRIVATE tessera_techniques tessera_raster tessera_shading)
+target_compile_definitions(bench_tessellation PRIVATE
+  TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TESSERA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+if(TARGET tessera_render)
+  target_link_libraries(bench_tessellation PRIVATE tessera_render)
+  target_compile_definitions(bench_tessellation PRIVATE TESSERA_BENCH_FRAMES=1)
+endif()
