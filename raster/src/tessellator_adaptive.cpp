@@ -1,14 +1,36 @@
 // The adaptive edge-split tessellator (tessellator_adaptive.h). Round by round:
 //   1. every active triangle asks for the decision of each of its edges (one decision per edge
-//      for the whole tessellation, cached by the edge's point ids, so both sides read the same
-//      one even in different rounds: a side whose triangle went final with the edge unsplit
-//      must never see its neighbour split that edge later);
+//      for the whole tessellation, so both sides read the same one even in different rounds: a
+//      side whose triangle went final with the edge unsplit must never see its neighbour split
+//      that edge later);
 //   2. the triangle count after the round is computed; over the cap, the round is not applied;
 //   3. midpoints are found or created (keyed canonically, see below) and evaluated once;
 //   4. each split triangle is replaced by its pattern, rotated onto it.
 // Both triangles beside an edge meet it for the first time in the same round (by induction: the
 // input edges in round 1, a half edge in the round after its parent's split, which both sides
 // make in the same round), so the point caches are needed for one round only, and are cleared.
+//
+// Which edges need a decision. A child's edge between two of its parent's corners is the
+// parent's edge, which was not split: its decision (false) is known, and the child carries it
+// (Work::carried) instead of asking again. Every other edge of a child has a midpoint made in
+// the round before as an end, so it cannot have been decided before: each round asks only for
+// edges whose larger point id is one of the previous round's new points. Those are kept in a
+// table for the round only (EdgeTable), hashed by that larger id so that lookups walk memory in
+// the order the points were made (the triangles that made them are visited in the same order).
+//
+// Midpoints by edge. The midpoint of a split edge is keyed as the header says: on an input edge
+// by (welded ends, parameter), otherwise by (patch, point ids). On an input edge the key and the
+// edge's point ids determine each other within a round (every side of a welded input edge splits
+// it in the same places, the decisions being per edge), so that midpoint is stored with the
+// edge. An interior key adds the patch: an edge may be interior to two patches with the same
+// three welded corners, or appear both on and off an input edge in a patch with two welded
+// corners; the first interior midpoint of an edge is stored with it, any other patch's in a hash
+// map (rare: degenerate input only).
+//
+// Output order. The output is by patch, then depth first in child order. Each round's list of
+// active triangles is in that order, and so is each round's run of triangles that went final;
+// `order` holds, per triangle of the current mesh in output order, the round of the run it is
+// in (or kActive), so the output is a merge of the runs read off `order`, linear in its size.
 #include "tessera/raster/tessellator_adaptive.h"
 
 #include <algorithm>
@@ -23,6 +45,7 @@ namespace {
 // Barycentric coordinates in units of 2^-16: exact for every point down to depth 16.
 constexpr uint32_t kOne = uint32_t(1) << kMaxAdaptiveDepth;
 using Bary = std::array<uint32_t, 3>;
+constexpr uint32_t kNone = UINT32_MAX;
 
 float toFloat(uint32_t x) { return float(x) / float(kOne); }  // exact: x <= 2^16
 glm::vec3 toVec(const Bary& b) { return {toFloat(b[0]), toFloat(b[1]), toFloat(b[2])}; }
@@ -33,6 +56,7 @@ struct Work {
   uint32_t point[3];
   Bary bary[3];
   uint8_t depth;
+  uint8_t carried;  // bit e: edge e is the parent's, known unsplit (see the file comment)
 };
 
 // The patterns in their canonical rotation. Slots 0, 1, 2 are the rotated corners, 3, 4, 5 the
@@ -68,6 +92,14 @@ std::pair<const Pattern*, int> patternFor(unsigned mask) {
 }
 constexpr int kChildCount[8] = {1, 2, 2, 3, 2, 3, 3, 4};
 
+// Bit c of the child: its edge c joins two of the parent's corners (slots 0..2).
+constexpr uint8_t carriedEdges(const int tri[3]) {
+  uint8_t m = 0;
+  for (int c = 0; c < 3; ++c)
+    if (tri[c] < 3 && tri[(c + 1) % 3] < 3) m = uint8_t(m | (1u << c));
+  return m;
+}
+
 struct KeyHash {
   size_t operator()(const std::array<uint32_t, 3>& k) const {
     uint64_t h = (uint64_t(k[0]) << 32 | k[1]) * 0x9E3779B97F4A7C15ull;
@@ -76,10 +108,54 @@ struct KeyHash {
   }
 };
 
-uint64_t edgeKey(uint32_t a, uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (uint64_t(a) << 32) | b;
-}
+// One round's new edges: open addressing with linear probing, keyed by the point-id pair
+// (a < b) and holding the edge's index in the round's list. The home slot grows with b - first
+// (b being one of the previous round's new points, [first, first + count)), so that the
+// triangles, visited in the order their points were made, probe memory nearly in order; the low
+// bits of a spread the few edges of one b. Any key is correct (a b outside the range wraps); the
+// hash only decides speed. Sized for at most `maxKeys` keys at a load of at most 0.8.
+class EdgeTable {
+ public:
+  void reset(uint32_t first, uint32_t count, size_t maxKeys) {
+    first_ = first;
+    count_ = std::max<uint32_t>(count, 1);
+    const size_t size = maxKeys + maxKeys / 4 + 8;
+    slots_.assign(size, Slot{0, 0, kNone});
+    ratio_ = (uint64_t(size) << 16) / count_;
+  }
+  // The index stored for (a, b), storing `index` first when the pair is new.
+  uint32_t findOrInsert(uint32_t a, uint32_t b, uint32_t index) {
+    uint64_t d = b - first_;
+    if (d >= count_) d %= count_;
+    size_t i = size_t((d * ratio_) >> 16) + (a & 7u);
+    const size_t size = slots_.size();
+    if (i >= size) i -= size;
+    for (;;) {
+      Slot& s = slots_[i];
+      if (s.index == kNone) {
+        s = Slot{a, b, index};
+        return index;
+      }
+      if (s.a == a && s.b == b) return s.index;
+      if (++i == size) i = 0;
+    }
+  }
+
+ private:
+  struct Slot {
+    uint32_t a, b, index;
+  };
+  std::vector<Slot> slots_;
+  uint32_t first_ = 0, count_ = 1;
+  uint64_t ratio_ = 0;
+};
+
+// The midpoints made on an edge in this round (see the file comment).
+struct EdgeMidpoints {
+  uint32_t onEdge = kNone;    // on an input edge
+  uint32_t interior = kNone;  // interior to `patch`
+  uint32_t patch = kNone;
+};
 
 void fail(const std::string& what) { throw std::invalid_argument("tessellateAdaptive: " + what); }
 
@@ -87,8 +163,7 @@ void fail(const std::string& what) { throw std::invalid_argument("tessellateAdap
 
 AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
                                 uint32_t vertexCount, int maxDepth, size_t maxTriangles,
-                                AdaptiveEvaluate evaluate,
-                                FunctionRef<bool(uint32_t, uint32_t)> split) {
+                                AdaptiveEvaluate evaluate, AdaptiveSplit split) {
   // --- validation ------------------------------------------------------------------------------
   if (indices.size() % 3 != 0)
     fail("indices.size() = " + std::to_string(indices.size()) + " is not a multiple of 3");
@@ -123,7 +198,6 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
 
   // --- input vertices: one point per welded id, in ascending welded id ------------------------
   const uint32_t patchCount = uint32_t(indices.size() / 3);
-  constexpr uint32_t kNone = UINT32_MAX;
   std::vector<uint32_t> representative(vertexCount, kNone), firstPatch(vertexCount, kNone);
   std::vector<uint8_t> firstCorner(vertexCount, 0);
   for (uint32_t t = 0; t < patchCount; ++t)
@@ -148,7 +222,7 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
   std::vector<Work> active, next, done;
   active.reserve(patchCount);
   for (uint32_t t = 0; t < patchCount; ++t) {
-    Work w{t, 0, {}, {}, 0};
+    Work w{t, 0, {}, {}, 0, 0};
     for (int c = 0; c < 3; ++c) {
       w.point[c] = vertexPoint[weldOf(indices[3 * size_t(t) + size_t(c)])];
       w.bary[c] = {0, 0, 0};
@@ -158,26 +232,35 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
   }
 
   // --- rounds ------------------------------------------------------------------------------------
+  // The points whose edges the round decides: the previous round's new ones (round 1: all).
+  uint32_t firstNew = 0, newCount = uint32_t(out.points.size());
+  EdgeTable table;
+  std::vector<AdaptiveEdge> edges;       // the round's new edges, in the order first met
+  std::vector<uint8_t> decisions;        // per new edge
+  std::vector<uint32_t> edgeOf;          // per active triangle and edge: its new edge, or kNone
+  std::vector<EdgeMidpoints> midpoints;  // per new edge
   // Lookups only, never iterated: the hash order cannot reach the output.
-  std::unordered_map<uint64_t, bool> decision;  // by point-id pair, for the whole tessellation
-  std::unordered_map<std::array<uint32_t, 3>, uint32_t, KeyHash> edgePoint, innerPoint;
+  std::unordered_map<std::array<uint32_t, 3>, uint32_t, KeyHash> otherInterior;
   std::vector<uint8_t> masks;
+  // The output order (see the file comment): per triangle, the round whose run holds it.
+  constexpr uint8_t kActive = 0xff;
+  std::vector<uint8_t> order(patchCount, kActive), nextOrder;
+  std::array<size_t, kMaxAdaptiveDepth + 2> runStart{};  // where each round's run starts in done
 
-  // The midpoint of the sub-edge from corner i to corner j of w.
-  auto midpoint = [&](const Work& w, int i, int j) -> uint32_t {
+  // The midpoint of the sub-edge from corner i to corner j of w, which is new edge `edge`.
+  auto midpoint = [&](const Work& w, int i, int j, uint32_t edge) -> uint32_t {
     Bary m;
     for (int k = 0; k < 3; ++k) m[size_t(k)] = (w.bary[i][size_t(k)] + w.bary[j][size_t(k)]) / 2;
     const uint32_t* idx = &indices[3 * size_t(w.patch)];
+    EdgeMidpoints& mid = midpoints[edge];
     // On input edge e (corner e to e + 1) when both ends have no weight at the third corner.
     for (int e = 0; e < 3; ++e) {
       const size_t opposite = size_t((e + 2) % 3);
       if (w.bary[i][opposite] != 0 || w.bary[j][opposite] != 0) continue;
-      uint32_t wa = weldOf(idx[e]), wb = weldOf(idx[(e + 1) % 3]);
-      uint32_t k = m[size_t((e + 1) % 3)];  // parameter from corner e
-      if (wa > wb) std::swap(wa, wb), k = kOne - k;
-      const std::array<uint32_t, 3> key = {wa, wb, k};
-      auto [it, inserted] = edgePoint.try_emplace(key, 0);
-      if (inserted) {
+      if (mid.onEdge == kNone) {
+        uint32_t wa = weldOf(idx[e]), wb = weldOf(idx[(e + 1) % 3]);
+        uint32_t k = m[size_t((e + 1) % 3)];  // parameter from corner e
+        if (wa > wb) std::swap(wa, wb), k = kOne - k;
         AdaptivePoint p;
         p.kind = AdaptivePoint::Kind::edge;
         p.corners[0] = representative[wa];
@@ -185,39 +268,59 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
         p.weights = glm::vec3(toFloat(kOne - k), toFloat(k), 0.0f);
         p.patch = w.patch;
         p.bary = toVec(m);
-        it->second = addPoint(p);
+        mid.onEdge = addPoint(p);
       }
-      return it->second;
+      return mid.onEdge;
     }
-    const std::array<uint32_t, 3> key = {w.patch, std::min(w.point[i], w.point[j]),
-                                         std::max(w.point[i], w.point[j])};
-    auto [it, inserted] = innerPoint.try_emplace(key, 0);
-    if (inserted) {
+    auto interior = [&] {
       AdaptivePoint p;
       p.kind = AdaptivePoint::Kind::interior;
       for (int c = 0; c < 3; ++c) p.corners[c] = idx[c];
       p.weights = toVec(m);
       p.patch = w.patch;
       p.bary = p.weights;
-      it->second = addPoint(p);
+      return addPoint(p);
+    };
+    if (mid.interior == kNone) {
+      mid.interior = interior();
+      mid.patch = w.patch;
     }
+    if (mid.patch == w.patch) return mid.interior;
+    const std::array<uint32_t, 3> key = {w.patch, std::min(w.point[i], w.point[j]),
+                                         std::max(w.point[i], w.point[j])};
+    auto [it, inserted] = otherInterior.try_emplace(key, 0);
+    if (inserted) it->second = interior();
     return it->second;
   };
 
   for (int round = 0; round < maxDepth && !active.empty(); ++round) {
-    // 1. decisions
-    masks.assign(active.size(), 0);
-    size_t total = done.size();
-    bool anySplit = false;
+    // 1. decisions: the round's new edges, then their decisions in one batch
+    table.reset(firstNew, newCount, 3 * active.size());
+    edges.clear();
+    edgeOf.resize(3 * active.size());
     for (size_t n = 0; n < active.size(); ++n) {
       const Work& w = active[n];
-      unsigned mask = 0;
       for (int e = 0; e < 3; ++e) {
         const uint32_t a = w.point[e], b = w.point[(e + 1) % 3];
-        if (a == b) continue;  // a degenerate edge: nothing to split
-        auto [it, inserted] = decision.try_emplace(edgeKey(a, b), false);
-        if (inserted) it->second = split(std::min(a, b), std::max(a, b));
-        if (it->second) mask |= 1u << e;
+        uint32_t& slot = edgeOf[3 * n + size_t(e)];
+        slot = kNone;
+        // A degenerate edge has nothing to split; a carried one is known unsplit.
+        if (a == b || (w.carried >> e & 1u)) continue;
+        const uint32_t lo = std::min(a, b), hi = std::max(a, b);
+        slot = table.findOrInsert(lo, hi, uint32_t(edges.size()));
+        if (slot == edges.size()) edges.push_back({lo, hi});
+      }
+    }
+    decisions.assign(edges.size(), 0);
+    if (!edges.empty()) split(edges, decisions);
+    masks.assign(active.size(), 0);
+    size_t total = done.size(), splitEdges = 0;
+    bool anySplit = false;
+    for (size_t n = 0; n < active.size(); ++n) {
+      unsigned mask = 0;
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t edge = edgeOf[3 * n + size_t(e)];
+        if (edge != kNone && decisions[edge]) mask |= 1u << e;
       }
       masks[n] = uint8_t(mask);
       total += size_t(kChildCount[mask]);
@@ -230,9 +333,14 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
       break;
     }
     // 3, 4. midpoints and patterns
-    edgePoint.clear();
-    innerPoint.clear();
+    for (uint8_t d : decisions) splitEdges += d;
+    midpoints.assign(edges.size(), EdgeMidpoints{});
+    otherInterior.clear();
     next.clear();
+    next.reserve(total - done.size());
+    out.points.reserve(out.points.size() + splitEdges);
+    runStart[size_t(round)] = done.size();
+    const uint32_t pointsBefore = uint32_t(out.points.size());
     for (size_t n = 0; n < active.size(); ++n) {
       const Work& w = active[n];
       if (masks[n] == 0) {
@@ -248,50 +356,63 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
         slotBary[i] = w.bary[c];
         if (masks[n] & (1u << c)) {
           const int d = (c + 1) % 3;
-          slotPoint[3 + i] = midpoint(w, c, d);
+          slotPoint[3 + i] = midpoint(w, c, d, edgeOf[3 * n + size_t(c)]);
           for (int k = 0; k < 3; ++k)
             slotBary[3 + i][size_t(k)] = (w.bary[c][size_t(k)] + w.bary[d][size_t(k)]) / 2;
         }
       }
       const int shift = 2 * (kMaxAdaptiveDepth - 1 - int(w.depth));
       for (int t = 0; t < pattern->count; ++t) {
-        Work child{w.patch, w.path | (uint32_t(t) << shift), {}, {}, uint8_t(w.depth + 1)};
+        const int* tri = pattern->tri[t];
+        Work child{w.patch,          w.path | (uint32_t(t) << shift), {}, {}, uint8_t(w.depth + 1),
+                   carriedEdges(tri)};
         for (int c = 0; c < 3; ++c) {
-          child.point[c] = slotPoint[pattern->tri[t][c]];
-          child.bary[c] = slotBary[pattern->tri[t][c]];
+          child.point[c] = slotPoint[tri[c]];
+          child.bary[c] = slotBary[tri[c]];
         }
         next.push_back(child);
       }
     }
+    // The output order: an active triangle becomes its run's next one, or its children.
+    nextOrder.clear();
+    nextOrder.reserve(total);
+    size_t cursor = 0;
+    for (uint8_t tag : order) {
+      if (tag != kActive) {
+        nextOrder.push_back(tag);
+        continue;
+      }
+      const uint8_t mask = masks[cursor++];
+      if (mask == 0)
+        nextOrder.push_back(uint8_t(round));
+      else
+        nextOrder.insert(nextOrder.end(), size_t(kChildCount[mask]), kActive);
+    }
+    order.swap(nextOrder);
     evaluateNew();
+    firstNew = pointsBefore;
+    newCount = uint32_t(out.points.size()) - pointsBefore;
     active.swap(next);
     out.depth = round + 1;
   }
+  // The triangles still active are the last run.
+  const size_t lastRun = size_t(kMaxAdaptiveDepth) + 1;
+  runStart[lastRun] = done.size();
   done.insert(done.end(), active.begin(), active.end());
 
-  // --- output: by patch, then depth first in child order ---------------------------------------
-  // A counting sort by patch (linear), then each patch's few triangles by path.
-  std::vector<uint32_t> start(size_t(patchCount) + 1, 0);
-  for (const Work& w : done) ++start[size_t(w.patch) + 1];
-  for (uint32_t t = 0; t < patchCount; ++t) start[t + 1] += start[t];
-  std::vector<Work> sorted(done.size());
-  {
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (const Work& w : done) sorted[fill[w.patch]++] = w;
-  }
-  for (uint32_t t = 0; t < patchCount; ++t)
-    std::sort(sorted.begin() + start[t], sorted.begin() + start[t + 1],
-              [](const Work& a, const Work& b) { return a.path < b.path; });
-  out.triangles.reserve(sorted.size());
-  for (const Work& w : sorted) {
-    AdaptiveTriangle t;
+  // --- output: by patch, then depth first in child order (the merge of the runs) ---------------
+  std::array<size_t, kMaxAdaptiveDepth + 2> nextInRun = runStart;
+  out.triangles.resize(done.size());
+  for (size_t n = 0; n < order.size(); ++n) {
+    const size_t run = order[n] == kActive ? lastRun : order[n];
+    const Work& w = done[nextInRun[run]++];
+    AdaptiveTriangle& t = out.triangles[n];
     t.patch = w.patch;
     t.depth = w.depth;
     for (int c = 0; c < 3; ++c) {
       t.point[c] = w.point[c];
       t.bary[c] = toVec(w.bary[c]);
     }
-    out.triangles.push_back(t);
   }
   return out;
 }

@@ -326,14 +326,24 @@ void runTessellationStage(const Tessellation<EdgeFactor, Domain>& tess, Conventi
       }
     });
   };
-  auto split = [&](uint32_t a, uint32_t b) -> bool {
-    if (uniform) return true;
-    TessEdge edge{{pointPosition[a], pointPosition[b]}, convention, viewport};
-    return float(tess.edgeFactor(edge)) > 1.0f;
+  // The edge factor is a function of the edge alone (and safe to call concurrently): a round's
+  // new edges are decided in parallel, each into its own slot.
+  auto split = [&](std::span<const detail::AdaptiveEdge> edges, std::span<uint8_t> decisions) {
+    if (uniform) {
+      std::fill(decisions.begin(), decisions.end(), uint8_t(1));
+      return;
+    }
+    detail::parallelBlocks(edges.size(), 2048, [&](size_t b, size_t e) {
+      for (size_t i = b; i < e; ++i) {
+        const TessEdge edge{
+            {pointPosition[edges[i].a], pointPosition[edges[i].b]}, convention, viewport};
+        decisions[i] = float(tess.edgeFactor(edge)) > 1.0f;
+      }
+    });
   };
   const AdaptiveMesh mesh = detail::tessellateAdaptive(
       v.triangles, st.weld, vertexCount, uniform ? st.uniformDepth : st.maxDepth, st.maxTriangles,
-      detail::AdaptiveEvaluate(evaluate), detail::FunctionRef<bool(uint32_t, uint32_t)>(split));
+      detail::AdaptiveEvaluate(evaluate), detail::AdaptiveSplit(split));
 
   // Output vertices: one per point, plus one per (point, patch) where the patch's own input
   // vertices differ from the point's canonical ones (the far side of a seam).

@@ -50,10 +50,10 @@
 // Exactness and determinism. Barycentric coordinates and edge parameters are dyadic (k / 2^16 at
 // depth at most 16), held as integers and converted to float exactly. The component is serial:
 // `evaluate` is called once per point in point-id order, `split` once per edge in triangle
-// order; ids and output order follow from the input alone (hash maps for lookups only, never
+// order; ids and output order follow from the input alone (hash tables for lookups only, never
 // iterated; no threads). The pipeline's tessellation stage (tessellation.h) evaluates each
-// round's new points in parallel through detail::tessellateAdaptive. No floating-point arithmetic
-// is done on positions here.
+// round's new points, and decides each round's new edges, in parallel through
+// detail::tessellateAdaptive. No floating-point arithmetic is done on positions here.
 #pragma once
 
 #include <cstddef>
@@ -143,12 +143,22 @@ class FunctionRef<R(Args...)> {
 using AdaptiveEvaluate =
     FunctionRef<void(const std::vector<AdaptivePoint>& points, uint32_t first, uint32_t end)>;
 
+/// An edge whose split decision is asked: its two point ids, a < b.
+struct AdaptiveEdge {
+  uint32_t a, b;
+};
+/// Decides every edge of a batch: split[i] = 1 when edges[i] is split, else 0. Called once per
+/// round with the edges met for the first time in that round, in the order they are first met
+/// (triangle order, then edge order): the order in which tessellateAdaptive below asks `split`.
+/// The caller may decide a batch in parallel when its decision is a pure function of the edge.
+using AdaptiveSplit =
+    FunctionRef<void(std::span<const AdaptiveEdge> edges, std::span<uint8_t> split)>;
+
 /// The algorithm, on point ids: `evaluate` is called once per batch of new points (ids in
-/// order), `split(a, b)` once per edge with point ids a < b.
+/// order), `split` once per round with that round's new edges (each edge in one batch only).
 AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
                                 uint32_t vertexCount, int maxDepth, size_t maxTriangles,
-                                AdaptiveEvaluate evaluate,
-                                FunctionRef<bool(uint32_t, uint32_t)> split);
+                                AdaptiveEvaluate evaluate, AdaptiveSplit split);
 }  // namespace detail
 
 /// Adaptive edge-split tessellation of the triangle list `indices` over `vertexCount` vertices.
@@ -180,12 +190,14 @@ auto tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
   auto ev = [&](const std::vector<AdaptivePoint>& points, uint32_t first, uint32_t end) {
     for (uint32_t id = first; id < end; ++id) out.positions.push_back(evaluate(points[id]));
   };
-  auto sp = [&](uint32_t a, uint32_t b) {
-    return bool(split(std::as_const(out.positions[a]), std::as_const(out.positions[b])));
+  auto sp = [&](std::span<const detail::AdaptiveEdge> edges, std::span<uint8_t> decisions) {
+    for (size_t i = 0; i < edges.size(); ++i)  // serial and in order: split may be impure
+      decisions[i] = bool(split(std::as_const(out.positions[edges[i].a]),
+                                std::as_const(out.positions[edges[i].b])));
   };
-  static_cast<AdaptiveMesh&>(out) = detail::tessellateAdaptive(
-      indices, weld, vertexCount, maxDepth, maxTriangles, detail::AdaptiveEvaluate(ev),
-      detail::FunctionRef<bool(uint32_t, uint32_t)>(sp));
+  static_cast<AdaptiveMesh&>(out) =
+      detail::tessellateAdaptive(indices, weld, vertexCount, maxDepth, maxTriangles,
+                                 detail::AdaptiveEvaluate(ev), detail::AdaptiveSplit(sp));
   return out;
 }
 
