@@ -27,10 +27,11 @@
 // corners; the first interior midpoint of an edge is stored with it, any other patch's in a hash
 // map (rare: degenerate input only).
 //
-// Output order. The output is by patch, then depth first in child order. Each round's list of
-// active triangles is in that order, and so is each round's run of triangles that went final;
-// `order` holds, per triangle of the current mesh in output order, the round of the run it is
-// in (or kActive), so the output is a merge of the runs read off `order`, linear in its size.
+// Output order. The output is by patch, then depth first in child order, with no sort: `order`
+// lists the current mesh in that order, and each round replaces each split triangle in it by its
+// children, in pattern order. Each round's active triangles are in that order too (the children
+// are made in the order of their parents), so they are found in `order` in the order they are
+// stored in.
 #include "tessera/raster/tessellator_adaptive.h"
 
 #include <algorithm>
@@ -50,14 +51,7 @@ constexpr uint32_t kNone = UINT32_MAX;
 float toFloat(uint32_t x) { return float(x) / float(kOne); }  // exact: x <= 2^16
 glm::vec3 toVec(const Bary& b) { return {toFloat(b[0]), toFloat(b[1]), toFloat(b[2])}; }
 
-struct Work {
-  uint32_t patch;
-  uint32_t path;  // child indices, 2 bits per level from the top: sorts in depth-first order
-  uint32_t point[3];
-  Bary bary[3];
-  uint8_t depth;
-  uint8_t carried;  // bit e: edge e is the parent's, known unsplit (see the file comment)
-};
+using Work = AdaptiveWork;
 
 // The patterns in their canonical rotation. Slots 0, 1, 2 are the rotated corners, 3, 4, 5 the
 // midpoints of rotated edges 0, 1, 2.
@@ -161,9 +155,25 @@ void fail(const std::string& what) { throw std::invalid_argument("tessellateAdap
 
 }  // namespace
 
-AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
-                                uint32_t vertexCount, int maxDepth, size_t maxTriangles,
-                                AdaptiveEvaluate evaluate, AdaptiveSplit split) {
+struct AdaptiveScratch {
+  std::vector<uint32_t> representative, firstPatch, vertexPoint;  // by welded id
+  std::vector<uint8_t> firstCorner;
+  EdgeTable table;
+  std::vector<AdaptiveEdge> edges;       // the round's new edges, in the order first met
+  std::vector<uint8_t> decisions;        // per new edge
+  std::vector<uint32_t> edgeOf;          // per active triangle and edge: its new edge, or kNone
+  std::vector<EdgeMidpoints> midpoints;  // per new edge
+  // Lookups only, never iterated: the hash order cannot reach the output.
+  std::unordered_map<std::array<uint32_t, 3>, uint32_t, KeyHash> otherInterior;
+  std::vector<uint8_t> masks;
+  std::vector<uint32_t> nextOrder;
+};
+
+void AdaptiveScratchDelete::operator()(AdaptiveScratch* s) const { delete s; }
+
+void tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
+                        uint32_t vertexCount, int maxDepth, size_t maxTriangles,
+                        AdaptiveEvaluate evaluate, AdaptiveSplit split, AdaptiveTopology& out) {
   // --- validation ------------------------------------------------------------------------------
   if (indices.size() % 3 != 0)
     fail("indices.size() = " + std::to_string(indices.size()) + " is not a multiple of 3");
@@ -182,77 +192,83 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
   maxDepth = std::clamp(maxDepth, 0, kMaxAdaptiveDepth);
   auto weldOf = [&](uint32_t v) { return weld.empty() ? v : weld[v]; };
 
-  AdaptiveMesh out;
+  if (!out.scratch) out.scratch.reset(new AdaptiveScratch);
+  AdaptiveScratch& s = *out.scratch;
+  std::vector<AdaptivePoint>& points = out.points;
+  points.clear();
+  out.triangles.clear();
+  out.capped = false;
+  out.depth = 0;
+
   // Points are evaluated in batches, before any decision reads them: the caller may evaluate a
   // batch in parallel.
   uint32_t evaluated = 0;
   auto addPoint = [&](const AdaptivePoint& p) {
-    out.points.push_back(p);
-    return uint32_t(out.points.size() - 1);
+    points.push_back(p);
+    return uint32_t(points.size() - 1);
   };
   auto evaluateNew = [&] {
-    const uint32_t end = uint32_t(out.points.size());
-    if (end != evaluated) evaluate(out.points, evaluated, end);
+    const uint32_t end = uint32_t(points.size());
+    if (end != evaluated) evaluate(points, evaluated, end);
     evaluated = end;
   };
 
   // --- input vertices: one point per welded id, in ascending welded id ------------------------
   const uint32_t patchCount = uint32_t(indices.size() / 3);
-  std::vector<uint32_t> representative(vertexCount, kNone), firstPatch(vertexCount, kNone);
-  std::vector<uint8_t> firstCorner(vertexCount, 0);
+  std::vector<uint32_t>& representative = s.representative;
+  s.representative.assign(vertexCount, kNone);
+  s.firstPatch.assign(vertexCount, kNone);
+  s.firstCorner.assign(vertexCount, 0);
   for (uint32_t t = 0; t < patchCount; ++t)
     for (int c = 0; c < 3; ++c) {
       const uint32_t v = indices[3 * size_t(t) + size_t(c)], w = weldOf(v);
       representative[w] = std::min(representative[w], v);
-      if (firstPatch[w] == kNone) firstPatch[w] = t, firstCorner[w] = uint8_t(c);
+      if (s.firstPatch[w] == kNone) s.firstPatch[w] = t, s.firstCorner[w] = uint8_t(c);
     }
-  std::vector<uint32_t> vertexPoint(vertexCount, kNone);  // by welded id
+  s.vertexPoint.assign(vertexCount, kNone);
   for (uint32_t w = 0; w < vertexCount; ++w) {
     if (representative[w] == kNone) continue;
     AdaptivePoint p;
     p.kind = AdaptivePoint::Kind::vertex;
     p.corners[0] = p.corners[1] = p.corners[2] = representative[w];
-    p.patch = firstPatch[w];
+    p.patch = s.firstPatch[w];
     p.bary = glm::vec3(0.0f);
-    p.bary[firstCorner[w]] = 1.0f;
-    vertexPoint[w] = addPoint(p);
+    p.bary[s.firstCorner[w]] = 1.0f;
+    s.vertexPoint[w] = addPoint(p);
   }
   evaluateNew();
 
-  std::vector<Work> active, next, done;
-  active.reserve(patchCount);
+  // Every triangle made, round after round: round r's are all[roundBegin, roundEnd), and a
+  // triangle that goes final stays where it is (the output picks it through `order`).
+  std::vector<Work>& all = out.triangles;
   for (uint32_t t = 0; t < patchCount; ++t) {
-    Work w{t, 0, {}, {}, 0, 0};
+    Work w{t, {}, {}, 0, 0};
     for (int c = 0; c < 3; ++c) {
-      w.point[c] = vertexPoint[weldOf(indices[3 * size_t(t) + size_t(c)])];
+      w.point[c] = s.vertexPoint[weldOf(indices[3 * size_t(t) + size_t(c)])];
       w.bary[c] = {0, 0, 0};
       w.bary[c][c] = kOne;
     }
-    active.push_back(w);
+    all.push_back(w);
   }
+  size_t roundBegin = 0, roundEnd = all.size();
+  // The mesh in output order: indices into `all`; those >= roundBegin are the active triangles,
+  // in the order of `all` (see the file comment).
+  std::vector<uint32_t>&order = out.order, &nextOrder = s.nextOrder;
+  order.resize(patchCount);
+  for (uint32_t t = 0; t < patchCount; ++t) order[t] = t;
 
   // --- rounds ------------------------------------------------------------------------------------
   // The points whose edges the round decides: the previous round's new ones (round 1: all).
-  uint32_t firstNew = 0, newCount = uint32_t(out.points.size());
-  EdgeTable table;
-  std::vector<AdaptiveEdge> edges;       // the round's new edges, in the order first met
-  std::vector<uint8_t> decisions;        // per new edge
-  std::vector<uint32_t> edgeOf;          // per active triangle and edge: its new edge, or kNone
-  std::vector<EdgeMidpoints> midpoints;  // per new edge
-  // Lookups only, never iterated: the hash order cannot reach the output.
-  std::unordered_map<std::array<uint32_t, 3>, uint32_t, KeyHash> otherInterior;
-  std::vector<uint8_t> masks;
-  // The output order (see the file comment): per triangle, the round whose run holds it.
-  constexpr uint8_t kActive = 0xff;
-  std::vector<uint8_t> order(patchCount, kActive), nextOrder;
-  std::array<size_t, kMaxAdaptiveDepth + 2> runStart{};  // where each round's run starts in done
+  uint32_t firstNew = 0, newCount = uint32_t(points.size());
+  std::vector<uint32_t>& edgeOf = s.edgeOf;
+  std::vector<uint8_t>&decisions = s.decisions, &masks = s.masks;
 
   // The midpoint of the sub-edge from corner i to corner j of w, which is new edge `edge`.
   auto midpoint = [&](const Work& w, int i, int j, uint32_t edge) -> uint32_t {
     Bary m;
     for (int k = 0; k < 3; ++k) m[size_t(k)] = (w.bary[i][size_t(k)] + w.bary[j][size_t(k)]) / 2;
     const uint32_t* idx = &indices[3 * size_t(w.patch)];
-    EdgeMidpoints& mid = midpoints[edge];
+    EdgeMidpoints& mid = s.midpoints[edge];
     // On input edge e (corner e to e + 1) when both ends have no weight at the third corner.
     for (int e = 0; e < 3; ++e) {
       const size_t opposite = size_t((e + 2) % 3);
@@ -288,18 +304,19 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
     if (mid.patch == w.patch) return mid.interior;
     const std::array<uint32_t, 3> key = {w.patch, std::min(w.point[i], w.point[j]),
                                          std::max(w.point[i], w.point[j])};
-    auto [it, inserted] = otherInterior.try_emplace(key, 0);
+    auto [it, inserted] = s.otherInterior.try_emplace(key, 0);
     if (inserted) it->second = interior();
     return it->second;
   };
 
-  for (int round = 0; round < maxDepth && !active.empty(); ++round) {
+  for (int round = 0; round < maxDepth && roundEnd > roundBegin; ++round) {
+    const size_t activeCount = roundEnd - roundBegin;
     // 1. decisions: the round's new edges, then their decisions in one batch
-    table.reset(firstNew, newCount, 3 * active.size());
-    edges.clear();
-    edgeOf.resize(3 * active.size());
-    for (size_t n = 0; n < active.size(); ++n) {
-      const Work& w = active[n];
+    s.table.reset(firstNew, newCount, 3 * activeCount);
+    s.edges.clear();
+    edgeOf.resize(3 * activeCount);
+    for (size_t n = 0; n < activeCount; ++n) {
+      const Work& w = all[roundBegin + n];
       for (int e = 0; e < 3; ++e) {
         const uint32_t a = w.point[e], b = w.point[(e + 1) % 3];
         uint32_t& slot = edgeOf[3 * n + size_t(e)];
@@ -307,16 +324,15 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
         // A degenerate edge has nothing to split; a carried one is known unsplit.
         if (a == b || (w.carried >> e & 1u)) continue;
         const uint32_t lo = std::min(a, b), hi = std::max(a, b);
-        slot = table.findOrInsert(lo, hi, uint32_t(edges.size()));
-        if (slot == edges.size()) edges.push_back({lo, hi});
+        slot = s.table.findOrInsert(lo, hi, uint32_t(s.edges.size()));
+        if (slot == s.edges.size()) s.edges.push_back({lo, hi});
       }
     }
-    decisions.assign(edges.size(), 0);
-    if (!edges.empty()) split(edges, decisions);
-    masks.assign(active.size(), 0);
-    size_t total = done.size(), splitEdges = 0;
-    bool anySplit = false;
-    for (size_t n = 0; n < active.size(); ++n) {
+    decisions.assign(s.edges.size(), 0);
+    if (!s.edges.empty()) split(s.edges, decisions);
+    masks.assign(activeCount, 0);
+    size_t total = order.size() - activeCount, children = 0, splitEdges = 0;
+    for (size_t n = 0; n < activeCount; ++n) {
       unsigned mask = 0;
       for (int e = 0; e < 3; ++e) {
         const uint32_t edge = edgeOf[3 * n + size_t(e)];
@@ -324,29 +340,25 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
       }
       masks[n] = uint8_t(mask);
       total += size_t(kChildCount[mask]);
-      anySplit |= mask != 0;
+      if (mask != 0) children += size_t(kChildCount[mask]);
     }
-    if (!anySplit) break;
-    // 2. the cap: the round is applied whole or not at all
-    if (total > maxTriangles) {
+    if (children == 0) break;
+    // 2. the cap: the round is applied whole or not at all (and `all` stays indexable by
+    // uint32_t)
+    if (total > maxTriangles || roundEnd + children > size_t(UINT32_MAX)) {
       out.capped = true;
       break;
     }
     // 3, 4. midpoints and patterns
     for (uint8_t d : decisions) splitEdges += d;
-    midpoints.assign(edges.size(), EdgeMidpoints{});
-    otherInterior.clear();
-    next.clear();
-    next.reserve(total - done.size());
-    out.points.reserve(out.points.size() + splitEdges);
-    runStart[size_t(round)] = done.size();
-    const uint32_t pointsBefore = uint32_t(out.points.size());
-    for (size_t n = 0; n < active.size(); ++n) {
-      const Work& w = active[n];
-      if (masks[n] == 0) {
-        done.push_back(w);
-        continue;
-      }
+    s.midpoints.assign(s.edges.size(), EdgeMidpoints{});
+    s.otherInterior.clear();
+    all.reserve(roundEnd + children);  // no reallocation below: `w` stays valid
+    points.reserve(points.size() + splitEdges);
+    const uint32_t pointsBefore = uint32_t(points.size());
+    for (size_t n = 0; n < activeCount; ++n) {
+      if (masks[n] == 0) continue;
+      const Work& w = all[roundBegin + n];
       const auto [pattern, r] = patternFor(masks[n]);
       uint32_t slotPoint[6];
       Bary slotBary[6];
@@ -361,60 +373,37 @@ AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<con
             slotBary[3 + i][size_t(k)] = (w.bary[c][size_t(k)] + w.bary[d][size_t(k)]) / 2;
         }
       }
-      const int shift = 2 * (kMaxAdaptiveDepth - 1 - int(w.depth));
       for (int t = 0; t < pattern->count; ++t) {
         const int* tri = pattern->tri[t];
-        Work child{w.patch,          w.path | (uint32_t(t) << shift), {}, {}, uint8_t(w.depth + 1),
-                   carriedEdges(tri)};
+        Work child{w.patch, {}, {}, uint8_t(w.depth + 1), carriedEdges(tri)};
         for (int c = 0; c < 3; ++c) {
           child.point[c] = slotPoint[tri[c]];
           child.bary[c] = slotBary[tri[c]];
         }
-        next.push_back(child);
+        all.push_back(child);
       }
     }
-    // The output order: an active triangle becomes its run's next one, or its children.
+    // The output order: an active triangle stays (final) or is replaced by its children, which
+    // `all` holds in the same order.
     nextOrder.clear();
     nextOrder.reserve(total);
-    size_t cursor = 0;
-    for (uint8_t tag : order) {
-      if (tag != kActive) {
-        nextOrder.push_back(tag);
+    uint32_t child = uint32_t(roundEnd);
+    for (const uint32_t t : order) {
+      const uint8_t mask = t >= roundBegin ? masks[t - roundBegin] : 0;
+      if (mask == 0) {
+        nextOrder.push_back(t);
         continue;
       }
-      const uint8_t mask = masks[cursor++];
-      if (mask == 0)
-        nextOrder.push_back(uint8_t(round));
-      else
-        nextOrder.insert(nextOrder.end(), size_t(kChildCount[mask]), kActive);
+      for (int c = 0; c < kChildCount[mask]; ++c) nextOrder.push_back(child++);
     }
     order.swap(nextOrder);
     evaluateNew();
     firstNew = pointsBefore;
-    newCount = uint32_t(out.points.size()) - pointsBefore;
-    active.swap(next);
+    newCount = uint32_t(points.size()) - pointsBefore;
+    roundBegin = roundEnd;
+    roundEnd = all.size();
     out.depth = round + 1;
   }
-  // The triangles still active are the last run.
-  const size_t lastRun = size_t(kMaxAdaptiveDepth) + 1;
-  runStart[lastRun] = done.size();
-  done.insert(done.end(), active.begin(), active.end());
-
-  // --- output: by patch, then depth first in child order (the merge of the runs) ---------------
-  std::array<size_t, kMaxAdaptiveDepth + 2> nextInRun = runStart;
-  out.triangles.resize(done.size());
-  for (size_t n = 0; n < order.size(); ++n) {
-    const size_t run = order[n] == kActive ? lastRun : order[n];
-    const Work& w = done[nextInRun[run]++];
-    AdaptiveTriangle& t = out.triangles[n];
-    t.patch = w.patch;
-    t.depth = w.depth;
-    for (int c = 0; c < 3; ++c) {
-      t.point[c] = w.point[c];
-      t.bary[c] = toVec(w.bary[c]);
-    }
-  }
-  return out;
 }
 
 }  // namespace tessera::detail

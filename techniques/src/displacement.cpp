@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -100,6 +102,14 @@ Displace::HeightSample Displace::sampleHeight(glm::vec2 uv, float lambda) const 
 
 namespace {
 
+// The vertex and tessellation stages' buffers, reused from call to call: the tessellation stage
+// swaps its result into `v` and keeps v's old buffers for the next call (tessellation.h's
+// TessellationScratch says why).
+struct SurfaceScratch {
+  VertexStageOutput v;
+  std::vector<uint8_t> referenced;
+};
+
 template <class EdgeFactor>
 TessellatedSurface tessellate(const Surface& surface, std::span<const uint32_t> indices,
                               const SurfaceDerivatives* d,
@@ -121,10 +131,11 @@ TessellatedSurface tessellate(const Surface& surface, std::span<const uint32_t> 
   out.stats.keepCanonical = true;
   tess.stats = &out.stats;
 
-  VertexStageOutput v;
+  const detail::PoolLease<SurfaceScratch> lease;
+  VertexStageOutput& v = (*lease).v;
   v.triangles.assign(indices.begin(), indices.end());
-  std::vector<uint8_t> referenced;
-  runVertexStage(AttributeVS{&surface, d}, vertexCount, v, referenced);
+  v.primitiveId.clear();
+  runVertexStage(AttributeVS{&surface, d}, vertexCount, v, (*lease).referenced);
   const Viewport vp{0.0f, 0.0f, float(viewport.x), float(viewport.y), 0.0f, 1.0f};
   runTessellationStage<SurfaceAttributes<float>>(tess, state.convention,
                                                  state.viewport.value_or(vp), v);
@@ -141,16 +152,23 @@ TessellatedSurface tessellate(const Surface& surface, std::span<const uint32_t> 
   if (!in.colors.empty()) out.colors.resize(n);
   for (int s = 0; s < 2; ++s)
     if (!in.texcoords[s].empty()) out.texcoords[s].resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const SurfaceAttributes<float> a = attributes(i);
-    // The position is always the point's canonical one (the seam sides share it).
-    out.positions[i] = attributes(out.stats.canonicalVertex[i]).position;
-    if (!out.normals.empty()) out.normals[i] = a.normal;
-    if (!out.tangents.empty()) out.tangents[i] = a.tangent;
-    if (!out.colors.empty()) out.colors[i] = a.color;
-    if (!out.texcoords[0].empty()) out.texcoords[0][i] = a.uv0;
-    if (!out.texcoords[1].empty()) out.texcoords[1][i] = a.uv1;
-  }
+  detail::parallelBlocks(n, 4096, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      const SurfaceAttributes<float> a = attributes(i);
+      // The position is always the point's canonical one (the seam sides share it).
+      std::memcpy(&out.positions[i],
+                  v.varyings.data() + out.stats.canonicalVertex[i] * v.stride +
+                      offsetof(SurfaceAttributes<float>, position) / sizeof(float),
+                  sizeof(glm::vec3));
+      if (!out.normals.empty()) out.normals[i] = a.normal;
+      if (!out.tangents.empty()) out.tangents[i] = a.tangent;
+      if (!out.colors.empty()) out.colors[i] = a.color;
+      if (!out.texcoords[0].empty()) out.texcoords[0][i] = a.uv0;
+      if (!out.texcoords[1].empty()) out.texcoords[1][i] = a.uv1;
+    }
+  });
+  // The index and primitive id buffers leave the scratch with the result (the stage makes new
+  // ones next time): moving them costs no copy, and the result must own its buffers anyway.
   out.indices = std::move(v.triangles);
   out.primitiveIds = std::move(v.primitiveId);
   out.surface = surface;

@@ -54,6 +54,8 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <stdexcept>
 #include <type_traits>
@@ -195,6 +197,59 @@ TessPatch<VF> patchOf(const VertexStageOutput& v, const uint32_t corner[3], cons
   return p;
 }
 
+/// The adaptive and uniform tessellators' working memory, reused from draw to draw (a pool, as
+/// DrawScratch's in pipeline.h): on the development machine (a VM) a first-touched page costs
+/// about 20 us, and allocating these buffers afresh cost more than the tessellation itself.
+struct TessellationScratch {
+  AdaptiveTopology topology;
+  std::vector<glm::vec4> position;  // per generated vertex
+  std::vector<float> varyings;
+  std::vector<uint32_t> triangles, primitiveId;
+  struct Side {
+    uint32_t point, patch;
+    glm::vec3 bary;
+  };
+  std::vector<Side> sides;
+  std::vector<std::vector<uint32_t>> blockSides;  // per block of triangles: corners that are sides
+  std::unordered_map<uint64_t, uint32_t> sideIndex;  // lookups only, never iterated
+};
+
+/// An object from a pool of T's (made when the pool is empty), given back on destruction: memory
+/// that draws reuse. Thread-safe; every lease in flight has its own object.
+template <class T>
+class PoolLease {
+ public:
+  PoolLease() {
+    Pool& p = pool();
+    std::lock_guard<std::mutex> lock(p.m);
+    if (p.free.empty()) {
+      object_ = new T;
+    } else {
+      object_ = p.free.back().release();
+      p.free.pop_back();
+    }
+  }
+  ~PoolLease() {
+    Pool& p = pool();
+    std::lock_guard<std::mutex> lock(p.m);
+    p.free.emplace_back(object_);
+  }
+  PoolLease(const PoolLease&) = delete;
+  PoolLease& operator=(const PoolLease&) = delete;
+  T& operator*() const { return *object_; }
+
+ private:
+  struct Pool {
+    std::mutex m;
+    std::vector<std::unique_ptr<T>> free;
+  };
+  static Pool& pool() {
+    static Pool p;
+    return p;
+  }
+  T* object_;
+};
+
 }  // namespace detail
 
 /// Runs the stage on the vertex stage's output `v` (its triangle list being the patches) and
@@ -223,16 +278,15 @@ void runTessellationStage(const Tessellation<EdgeFactor, Domain>& tess, Conventi
   stats.keepCanonical = keepCanonical;
   stats.inputTriangles = patchCount;
 
-  VertexStageOutput out;
-  out.stride = v.stride;
-  auto evaluateInto = [&](size_t slot, const TessPatch<VF>& p) {
-    glm::vec4 pos;
-    const VF r = tess.domain(p, pos);
-    out.position[slot] = pos;
-    std::memcpy(out.varyings.data() + slot * stride, &r, sizeof(VF));
-  };
-
   if (st.tessellator == Tessellator::gpu) {
+    VertexStageOutput out;
+    out.stride = v.stride;
+    auto evaluateInto = [&](size_t slot, const TessPatch<VF>& p) {
+      glm::vec4 pos;
+      const VF r = tess.domain(p, pos);
+      out.position[slot] = pos;
+      std::memcpy(out.varyings.data() + slot * stride, &r, sizeof(VF));
+    };
     // Per patch, as on a GPU: the corners through the domain, the edge factors from them, the
     // tessellator, then the domain at every generated point.
     std::vector<std::array<glm::vec4, 3>> corners(patchCount);
@@ -310,19 +364,31 @@ void runTessellationStage(const Tessellation<EdgeFactor, Domain>& tess, Conventi
 
   // --- adaptive and uniform: points evaluated once per welded id, in parallel per round -------
   const bool uniform = st.tessellator == Tessellator::uniform;
-  std::vector<glm::vec4> pointPosition;
-  std::vector<float> pointVaryings;
+  const detail::PoolLease<detail::TessellationScratch> lease;
+  detail::TessellationScratch& s = *lease;
+  // Per generated vertex: the points' evaluations, then the seam sides'.
+  std::vector<glm::vec4>& position = s.position;
+  std::vector<float>& varyings = s.varyings;
   auto evaluate = [&](const std::vector<AdaptivePoint>& points, uint32_t first, uint32_t end) {
-    pointPosition.resize(end);
-    pointVaryings.resize(size_t(end) * stride);
+    position.resize(end);
+    varyings.resize(size_t(end) * stride);
     detail::parallelBlocks(end - first, 512, [&](size_t b, size_t e) {
+      // Runs of points share their canonical corners (a patch's interior points are made
+      // together): the patch's gl_in is copied only when they change.
+      TessPatch<VF> patch;
+      uint32_t corners[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX};
       for (size_t i = first + b; i < first + e; ++i) {
         const AdaptivePoint& p = points[i];
+        if (!std::equal(p.corners, p.corners + 3, corners)) {
+          patch = detail::patchOf<VF>(v, p.corners, p.weights, 0);
+          std::copy(p.corners, p.corners + 3, corners);
+        }
+        patch.gl_TessCoord = p.weights;
+        patch.gl_PrimitiveID = primitiveIdOf(p.patch);
         glm::vec4 pos;
-        const VF r =
-            tess.domain(detail::patchOf<VF>(v, p.corners, p.weights, primitiveIdOf(p.patch)), pos);
-        pointPosition[i] = pos;
-        std::memcpy(pointVaryings.data() + i * stride, &r, sizeof(VF));
+        const VF r = tess.domain(patch, pos);
+        position[i] = pos;
+        std::memcpy(varyings.data() + i * stride, &r, sizeof(VF));
       }
     });
   };
@@ -335,84 +401,95 @@ void runTessellationStage(const Tessellation<EdgeFactor, Domain>& tess, Conventi
     }
     detail::parallelBlocks(edges.size(), 2048, [&](size_t b, size_t e) {
       for (size_t i = b; i < e; ++i) {
-        const TessEdge edge{
-            {pointPosition[edges[i].a], pointPosition[edges[i].b]}, convention, viewport};
+        const TessEdge edge{{position[edges[i].a], position[edges[i].b]}, convention, viewport};
         decisions[i] = float(tess.edgeFactor(edge)) > 1.0f;
       }
     });
   };
-  const AdaptiveMesh mesh = detail::tessellateAdaptive(
+  detail::AdaptiveTopology& mesh = s.topology;
+  detail::tessellateAdaptive(
       v.triangles, st.weld, vertexCount, uniform ? st.uniformDepth : st.maxDepth, st.maxTriangles,
-      detail::AdaptiveEvaluate(evaluate), detail::AdaptiveSplit(split));
+      detail::AdaptiveEvaluate(evaluate), detail::AdaptiveSplit(split), mesh);
 
   // Output vertices: one per point, plus one per (point, patch) where the patch's own input
-  // vertices differ from the point's canonical ones (the far side of a seam).
-  const size_t pointCount = mesh.points.size();
-  struct Side {
-    uint32_t point, patch;
-    glm::vec3 bary;
-  };
-  std::vector<Side> sides;
-  std::unordered_map<uint64_t, uint32_t> sideIndex;
-  out.triangles.resize(mesh.triangles.size() * 3);
-  out.primitiveId.resize(mesh.triangles.size());
-  for (size_t n = 0; n < mesh.triangles.size(); ++n) {
-    const AdaptiveTriangle& t = mesh.triangles[n];
-    const uint32_t* idx = &v.triangles[3 * size_t(t.patch)];
-    out.primitiveId[n] = primitiveIdOf(t.patch);
-    for (int c = 0; c < 3; ++c) {
-      const uint32_t p = t.point[c];
-      const AdaptivePoint& ap = mesh.points[p];
-      bool own = true;
-      if (ap.kind != AdaptivePoint::Kind::interior || ap.patch != t.patch) {
-        // The input vertices this corner weights, against the canonical description's.
-        uint32_t mine[2] = {UINT32_MAX, UINT32_MAX}, canon[2] = {UINT32_MAX, UINT32_MAX};
-        int m = 0, k = 0;
-        for (int i = 0; i < 3; ++i)
-          if (t.bary[c][i] != 0.0f && m < 2) mine[m++] = idx[i];
-        for (int i = 0; i < 3; ++i)
-          if (ap.weights[i] != 0.0f && k < 2) canon[k++] = ap.corners[i];
-        std::sort(mine, mine + 2);
-        std::sort(canon, canon + 2);
-        own = ap.kind != AdaptivePoint::Kind::interior && m == k && mine[0] == canon[0] &&
-              mine[1] == canon[1];
+  // vertices differ from the point's canonical ones (the far side of a seam). Each triangle's
+  // corners are classified in parallel; the sides are numbered serially, in output order.
+  const size_t pointCount = mesh.points.size(), triangleCount = mesh.size();
+  s.triangles.resize(3 * triangleCount);
+  s.primitiveId.resize(triangleCount);
+  constexpr size_t kBlock = 4096;
+  s.blockSides.resize((triangleCount + kBlock - 1) / kBlock);
+  detail::parallelBlocks(triangleCount, kBlock, [&](size_t b, size_t e) {
+    std::vector<uint32_t>& sideCorners = s.blockSides[b / kBlock];
+    sideCorners.clear();
+    for (size_t n = b; n < e; ++n) {
+      const detail::AdaptiveWork& t = mesh[n];
+      const uint32_t* idx = &v.triangles[3 * size_t(t.patch)];
+      s.primitiveId[n] = primitiveIdOf(t.patch);
+      for (int c = 0; c < 3; ++c) {
+        const uint32_t p = t.point[c];
+        const AdaptivePoint& ap = mesh.points[p];
+        bool own = true;
+        if (ap.kind != AdaptivePoint::Kind::interior || ap.patch != t.patch) {
+          // The input vertices this corner weights, against the canonical description's.
+          uint32_t mine[2] = {UINT32_MAX, UINT32_MAX}, canon[2] = {UINT32_MAX, UINT32_MAX};
+          int m = 0, k = 0;
+          for (int i = 0; i < 3; ++i)
+            if (t.bary[c][i] != 0 && m < 2) mine[m++] = idx[i];
+          for (int i = 0; i < 3; ++i)
+            if (ap.weights[i] != 0.0f && k < 2) canon[k++] = ap.corners[i];
+          std::sort(mine, mine + 2);
+          std::sort(canon, canon + 2);
+          own = ap.kind != AdaptivePoint::Kind::interior && m == k && mine[0] == canon[0] &&
+                mine[1] == canon[1];
+        }
+        s.triangles[3 * n + size_t(c)] = p;
+        if (!own) sideCorners.push_back(uint32_t(3 * n + size_t(c)));
       }
-      uint32_t vertex = p;
-      if (!own) {
-        const uint64_t key = (uint64_t(p) << 32) | t.patch;
-        auto [it, inserted] = sideIndex.try_emplace(key, uint32_t(pointCount + sides.size()));
-        if (inserted) sides.push_back({p, t.patch, t.bary[c]});
-        vertex = it->second;
-      }
-      out.triangles[3 * n + size_t(c)] = vertex;
     }
-  }
-  const size_t vertexTotal = pointCount + sides.size();
-  out.position = std::move(pointPosition);
-  out.varyings = std::move(pointVaryings);
-  out.position.resize(vertexTotal);
-  out.varyings.resize(vertexTotal * stride);
-  detail::parallelBlocks(sides.size(), 256, [&](size_t b, size_t e) {
+  });
+  s.sides.clear();
+  s.sideIndex.clear();
+  for (const std::vector<uint32_t>& sideCorners : s.blockSides)
+    for (const uint32_t corner : sideCorners) {
+      const uint32_t p = s.triangles[corner], n = corner / 3, c = corner % 3;
+      const detail::AdaptiveWork& t = mesh[n];
+      const uint64_t key = (uint64_t(p) << 32) | t.patch;
+      auto [it, inserted] = s.sideIndex.try_emplace(key, uint32_t(pointCount + s.sides.size()));
+      if (inserted) s.sides.push_back({p, t.patch, t.coord(int(c))});
+      s.triangles[corner] = it->second;
+    }
+  const size_t vertexTotal = pointCount + s.sides.size();
+  position.resize(vertexTotal);
+  varyings.resize(vertexTotal * stride);
+  detail::parallelBlocks(s.sides.size(), 256, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
-      const Side& s = sides[i];
+      const detail::TessellationScratch::Side& side = s.sides[i];
       const size_t slot = pointCount + i;
-      evaluateInto(slot, detail::patchOf<VF>(v, &v.triangles[3 * size_t(s.patch)], s.bary,
-                                             primitiveIdOf(s.patch)));
-      out.position[slot] = out.position[s.point];  // the position is the point's, always
+      glm::vec4 pos;
+      const VF r = tess.domain(detail::patchOf<VF>(v, &v.triangles[3 * size_t(side.patch)],
+                                                   side.bary, primitiveIdOf(side.patch)),
+                               pos);
+      std::memcpy(varyings.data() + slot * stride, &r, sizeof(VF));
+      position[slot] = position[side.point];  // the position is the point's, always
     }
   });
   if (stats.keepCanonical) {
     stats.canonicalVertex.resize(vertexTotal);
     for (size_t i = 0; i < pointCount; ++i) stats.canonicalVertex[i] = uint32_t(i);
-    for (size_t i = 0; i < sides.size(); ++i)
-      stats.canonicalVertex[pointCount + i] = sides[i].point;
+    for (size_t i = 0; i < s.sides.size(); ++i)
+      stats.canonicalVertex[pointCount + i] = s.sides[i].point;
   }
   stats.points = pointCount;
   stats.vertices = vertexTotal;
-  stats.triangles = mesh.triangles.size();
+  stats.triangles = triangleCount;
   stats.depth = mesh.depth;
   stats.capped = mesh.capped;
-  v = std::move(out);
+  // The result goes to v; v's old buffers come back to the scratch, for the next draw to reuse.
+  std::swap(v.position, position);
+  std::swap(v.varyings, varyings);
+  std::swap(v.triangles, s.triangles);
+  std::swap(v.primitiveId, s.primitiveId);
 }
 
 }  // namespace tessera

@@ -56,8 +56,10 @@
 // detail::tessellateAdaptive. No floating-point arithmetic is done on positions here.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <type_traits>
 #include <utility>
@@ -154,11 +156,57 @@ struct AdaptiveEdge {
 using AdaptiveSplit =
     FunctionRef<void(std::span<const AdaptiveEdge> edges, std::span<uint8_t> split)>;
 
+/// A generated triangle as the algorithm holds it: barycentric coordinates in units of 2^-16.
+struct AdaptiveWork {
+  uint32_t patch;
+  uint32_t point[3];
+  std::array<uint32_t, 3> bary[3];  ///< per corner, exact: k / 2^16
+  uint8_t depth;
+  uint8_t carried;  ///< bit e: edge e is the parent's, known unsplit (the .cpp's file comment)
+
+  /// Corner c's barycentric coordinates (exact).
+  glm::vec3 coord(int c) const {
+    constexpr float kUnit = float(uint32_t(1) << kMaxAdaptiveDepth);
+    return {float(bary[c][0]) / kUnit, float(bary[c][1]) / kUnit, float(bary[c][2]) / kUnit};
+  }
+  AdaptiveTriangle triangle() const {
+    AdaptiveTriangle t;
+    t.patch = patch;
+    t.depth = depth;
+    for (int c = 0; c < 3; ++c) {
+      t.point[c] = point[c];
+      t.bary[c] = coord(c);
+    }
+    return t;
+  }
+};
+
+struct AdaptiveScratch;  // the rounds' working memory (tessellator_adaptive.cpp)
+struct AdaptiveScratchDelete {
+  void operator()(AdaptiveScratch* s) const;
+};
+
+/// The algorithm's result, in memory that a caller running it again may reuse (every vector is
+/// overwritten, its capacity kept).
+struct AdaptiveTopology {
+  std::vector<AdaptivePoint> points;    ///< indexed by point id
+  std::vector<AdaptiveWork> triangles;  ///< in the order they went final (not the output's)
+  std::vector<uint32_t> order;          ///< output position -> index into `triangles`
+  bool capped = false;                  ///< as AdaptiveMesh::capped
+  int depth = 0;                        ///< as AdaptiveMesh::depth
+  std::unique_ptr<AdaptiveScratch, AdaptiveScratchDelete> scratch;  ///< kept for the next run
+
+  /// Output triangle n (AdaptiveMesh::triangles[n]).
+  const AdaptiveWork& operator[](size_t n) const { return triangles[order[n]]; }
+  size_t size() const { return order.size(); }
+};
+
 /// The algorithm, on point ids: `evaluate` is called once per batch of new points (ids in
 /// order), `split` once per round with that round's new edges (each edge in one batch only).
-AdaptiveMesh tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
-                                uint32_t vertexCount, int maxDepth, size_t maxTriangles,
-                                AdaptiveEvaluate evaluate, AdaptiveSplit split);
+/// Fills `out`.
+void tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint32_t> weld,
+                        uint32_t vertexCount, int maxDepth, size_t maxTriangles,
+                        AdaptiveEvaluate evaluate, AdaptiveSplit split, AdaptiveTopology& out);
 }  // namespace detail
 
 /// Adaptive edge-split tessellation of the triangle list `indices` over `vertexCount` vertices.
@@ -195,9 +243,14 @@ auto tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
       decisions[i] = bool(split(std::as_const(out.positions[edges[i].a]),
                                 std::as_const(out.positions[edges[i].b])));
   };
-  static_cast<AdaptiveMesh&>(out) =
-      detail::tessellateAdaptive(indices, weld, vertexCount, maxDepth, maxTriangles,
-                                 detail::AdaptiveEvaluate(ev), detail::AdaptiveSplit(sp));
+  detail::AdaptiveTopology topology;
+  detail::tessellateAdaptive(indices, weld, vertexCount, maxDepth, maxTriangles,
+                             detail::AdaptiveEvaluate(ev), detail::AdaptiveSplit(sp), topology);
+  out.points = std::move(topology.points);
+  out.triangles.resize(topology.size());
+  for (size_t n = 0; n < topology.size(); ++n) out.triangles[n] = topology[n].triangle();
+  out.capped = topology.capped;
+  out.depth = topology.depth;
   return out;
 }
 
