@@ -12,11 +12,12 @@
 //    carry their own uv; displaced by a procedural 512 x 512 16-bit height map (or --height),
 //    viewed at 1920 x 1080. uniform:N for N = 2..6 and adaptive:E for E = 16 .. 1 pixels
 //    (maxDepth 12), on 1 thread and on --threads. Per case: generated triangles, median ms,
-//    millions of triangles per second, ns per triangle (flat across sizes when the cost is
-//    linear in the output), a checksum of every output byte (positions, attributes, indices,
-//    primitive ids: the same across thread counts, and across builds that must not change the
-//    output), and the process's peak resident set so far (getrusage ru_maxrss; the cases run
-//    smallest first within each mode, so the column's last value is the largest case's peak).
+//    process CPU ms (all threads), millions of triangles per second, ns per triangle (flat across
+//    sizes when the cost is linear in the output), a checksum of every output byte (positions,
+//    attributes, indices, primitive ids: the same across thread counts, and across builds that must
+//    not change the output), and the process's peak resident set so far (getrusage ru_maxrss; the
+//    cases run smallest first within each mode, so the column's last value is the largest case's
+//    peak).
 // 2. Frames: scene::SceneRenderer at --size (default 1920 x 1080) on --threads, for
 //    scenes/assets/models/BoxTextured and ../shared's DamagedHelmet and FlightHelmet (skipped with
 //    a message when absent), or the models named on the command line: subdivision off, then
@@ -27,6 +28,7 @@
 // included) is timed, as a frame sees it. Benchmarks never fail on time. This VM's timings drift
 // by about 15%: compare builds by running them back to back.
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -65,6 +67,14 @@ double peakMiB() {
   rusage u;
   getrusage(RUSAGE_SELF, &u);
   return double(u.ru_maxrss) / 1024.0;
+}
+
+// The process's CPU time (all threads): on a shared machine it shows the work done where the
+// wall time also shows waiting for a core.
+double cpuMilliseconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
 template <class F>
@@ -157,7 +167,7 @@ struct StageCase {
 
 struct StageResult {
   uint64_t triangles = 0, points = 0;
-  double ms = 0;
+  double ms = 0, cpuMs = 0;
   uint64_t checksum = 0;
 };
 
@@ -225,8 +235,14 @@ struct StageBench {
       r.points = t.stats.points;
     }
     std::vector<double> ms;
-    for (int i = 0; i < reps; ++i) ms.push_back(millisecondsOf([&] { run(c); }));
+    std::vector<double> cpu;
+    for (int i = 0; i < reps; ++i) {
+      const double c0 = cpuMilliseconds();
+      ms.push_back(millisecondsOf([&] { run(c); }));
+      cpu.push_back(cpuMilliseconds() - c0);
+    }
     r.ms = median(ms);
+    r.cpuMs = median(cpu);
     return r;
   }
 };
@@ -257,8 +273,8 @@ void stageSection(const Options& o, std::shared_ptr<const Texture2D> height) {
       "stage: tessellateSurface with Displace, cube sphere of %zu triangles, %dx%d, "
       "median of %d\n",
       bench.mesh.indices.size() / 3, bench.viewport.x, bench.viewport.y, o.reps);
-  std::printf("%-12s %7s %10s %9s %10s %9s %8s %18s %9s\n", "case", "threads", "triangles",
-              "points", "ms", "Mtris/s", "ns/tri", "checksum", "peak MiB");
+  std::printf("%-12s %7s %10s %9s %10s %10s %9s %8s %18s %9s\n", "case", "threads", "triangles",
+              "points", "ms", "cpu ms", "Mtris/s", "ns/tri", "checksum", "peak MiB");
   const int threadCounts[2] = {1, o.threads};
   for (const StageCase& c : cases) {
     if (!o.onlyCase.empty() && c.name != o.onlyCase) continue;
@@ -268,19 +284,20 @@ void stageSection(const Options& o, std::shared_ptr<const Texture2D> height) {
       const StageResult r = bench.measure(c, o.reps);
       if (k == 0) first = r.checksum;
       const double mtris = double(r.triangles) / (r.ms * 1e3);
-      std::printf("%-12s %7d %10llu %9llu %10.2f %9.2f %8.0f   %016llx%s %9.0f\n", c.name.c_str(),
-                  threadCounts[k], (unsigned long long)r.triangles, (unsigned long long)r.points,
-                  r.ms, mtris, r.ms * 1e6 / double(r.triangles), (unsigned long long)r.checksum,
+      std::printf("%-12s %7d %10llu %9llu %10.2f %10.2f %9.2f %8.0f   %016llx%s %9.0f\n",
+                  c.name.c_str(), threadCounts[k], (unsigned long long)r.triangles,
+                  (unsigned long long)r.points, r.ms, r.cpuMs, mtris,
+                  r.ms * 1e6 / double(r.triangles), (unsigned long long)r.checksum,
                   r.checksum == first ? " " : "!", peakMiB());
       std::fflush(stdout);
       char row[512];
       std::snprintf(row, sizeof row,
                     "{\"section\":\"stage\",\"case\":\"%s\",\"threads\":%d,\"triangles\":%llu,"
-                    "\"points\":%llu,\"ms\":%.3f,\"mtris_per_s\":%.3f,\"ns_per_triangle\":%.1f,"
-                    "\"checksum\":\"%016llx\",\"peak_mib\":%.1f}",
+                    "\"points\":%llu,\"ms\":%.3f,\"cpu_ms\":%.3f,\"mtris_per_s\":%.3f,"
+                    "\"ns_per_triangle\":%.1f,\"checksum\":\"%016llx\",\"peak_mib\":%.1f}",
                     c.name.c_str(), threadCounts[k], (unsigned long long)r.triangles,
-                    (unsigned long long)r.points, r.ms, mtris, r.ms * 1e6 / double(r.triangles),
-                    (unsigned long long)r.checksum, peakMiB());
+                    (unsigned long long)r.points, r.ms, r.cpuMs, mtris,
+                    r.ms * 1e6 / double(r.triangles), (unsigned long long)r.checksum, peakMiB());
       jsonRow(row);
     }
   }
