@@ -40,6 +40,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "tessera/raster/threading.h"
+
 namespace tessera::detail {
 namespace {
 
@@ -144,6 +146,13 @@ class EdgeTable {
   uint64_t ratio_ = 0;
 };
 
+// A point made by a round: on edge `corner` of active triangle n, lying on that triangle's input
+// edge `inputEdge` (0..2), or interior (3).
+struct Made {
+  uint32_t n;
+  uint8_t corner, inputEdge;
+};
+
 // The midpoints made on an edge in this round (see the file comment).
 struct EdgeMidpoints {
   uint32_t onEdge = kNone;    // on an input edge
@@ -167,6 +176,9 @@ struct AdaptiveScratch {
   std::unordered_map<std::array<uint32_t, 3>, uint32_t, KeyHash> otherInterior;
   std::vector<uint8_t> masks;
   std::vector<uint32_t> nextOrder;
+  std::vector<Made> made;            // the round's new points, by id - pointsBefore
+  std::vector<uint32_t> midpointOf;  // per active triangle and split edge: its midpoint's id
+  std::vector<uint32_t> firstChild;  // per split active triangle: its first child in `all`
 };
 
 void AdaptiveScratchDelete::operator()(AdaptiveScratch* s) const { delete s; }
@@ -207,9 +219,14 @@ void tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
     points.push_back(p);
     return uint32_t(points.size() - 1);
   };
-  auto evaluateNew = [&] {
+  // `alongside` runs during the evaluation, maybe on another thread: it must touch neither the
+  // points nor what evaluate writes.
+  auto evaluateNew = [&](FunctionRef<void()> alongside) {
     const uint32_t end = uint32_t(points.size());
-    if (end != evaluated) evaluate(points, evaluated, end);
+    if (end != evaluated)
+      evaluate(points, evaluated, end, alongside);
+    else
+      alongside();
     evaluated = end;
   };
 
@@ -236,7 +253,6 @@ void tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
     p.bary[s.firstCorner[w]] = 1.0f;
     s.vertexPoint[w] = addPoint(p);
   }
-  evaluateNew();
 
   // Every triangle made, round after round: round r's are all[roundBegin, roundEnd), and a
   // triangle that goes final stays where it is (the output picks it through `order`).
@@ -263,55 +279,68 @@ void tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
   std::vector<uint32_t>& edgeOf = s.edgeOf;
   std::vector<uint8_t>&decisions = s.decisions, &masks = s.masks;
 
-  // The midpoint of the sub-edge from corner i to corner j of w, which is new edge `edge`.
-  auto midpoint = [&](const Work& w, int i, int j, uint32_t edge) -> uint32_t {
-    Bary m;
-    for (int k = 0; k < 3; ++k) m[size_t(k)] = (w.bary[i][size_t(k)] + w.bary[j][size_t(k)]) / 2;
-    const uint32_t* idx = &indices[3 * size_t(w.patch)];
+  // The midpoint of the sub-edge from corner c to corner c + 1 of w (active triangle n), which
+  // is new edge `edge`: its id, found or made. A point made is recorded in s.made and filled in
+  // later (makePoint), in parallel: ids are what the order of this pass decides.
+  uint32_t pointsBefore = 0;
+  auto midpointId = [&](const Work& w, uint32_t n, int c, uint32_t edge) -> uint32_t {
+    const int d = (c + 1) % 3;
     EdgeMidpoints& mid = s.midpoints[edge];
+    auto make = [&](int e) {
+      s.made.push_back({n, uint8_t(c), uint8_t(e)});
+      return pointsBefore + uint32_t(s.made.size() - 1);
+    };
     // On input edge e (corner e to e + 1) when both ends have no weight at the third corner.
     for (int e = 0; e < 3; ++e) {
       const size_t opposite = size_t((e + 2) % 3);
-      if (w.bary[i][opposite] != 0 || w.bary[j][opposite] != 0) continue;
-      if (mid.onEdge == kNone) {
-        uint32_t wa = weldOf(idx[e]), wb = weldOf(idx[(e + 1) % 3]);
-        uint32_t k = m[size_t((e + 1) % 3)];  // parameter from corner e
-        if (wa > wb) std::swap(wa, wb), k = kOne - k;
-        AdaptivePoint p;
-        p.kind = AdaptivePoint::Kind::edge;
-        p.corners[0] = representative[wa];
-        p.corners[1] = p.corners[2] = representative[wb];
-        p.weights = glm::vec3(toFloat(kOne - k), toFloat(k), 0.0f);
-        p.patch = w.patch;
-        p.bary = toVec(m);
-        mid.onEdge = addPoint(p);
-      }
+      if (w.bary[c][opposite] != 0 || w.bary[d][opposite] != 0) continue;
+      if (mid.onEdge == kNone) mid.onEdge = make(e);
       return mid.onEdge;
     }
-    auto interior = [&] {
-      AdaptivePoint p;
-      p.kind = AdaptivePoint::Kind::interior;
-      for (int c = 0; c < 3; ++c) p.corners[c] = idx[c];
-      p.weights = toVec(m);
-      p.patch = w.patch;
-      p.bary = p.weights;
-      return addPoint(p);
-    };
     if (mid.interior == kNone) {
-      mid.interior = interior();
+      mid.interior = make(3);
       mid.patch = w.patch;
     }
     if (mid.patch == w.patch) return mid.interior;
-    const std::array<uint32_t, 3> key = {w.patch, std::min(w.point[i], w.point[j]),
-                                         std::max(w.point[i], w.point[j])};
+    const std::array<uint32_t, 3> key = {w.patch, std::min(w.point[c], w.point[d]),
+                                         std::max(w.point[c], w.point[d])};
     auto [it, inserted] = s.otherInterior.try_emplace(key, 0);
-    if (inserted) it->second = interior();
+    if (inserted) it->second = make(3);
     return it->second;
   };
+  // The point a Made describes.
+  auto makePoint = [&](const Made& made) {
+    const Work& w = all[roundBegin + made.n];
+    const int c = made.corner, d = (c + 1) % 3;
+    Bary m;
+    for (int k = 0; k < 3; ++k) m[size_t(k)] = (w.bary[c][size_t(k)] + w.bary[d][size_t(k)]) / 2;
+    const uint32_t* idx = &indices[3 * size_t(w.patch)];
+    AdaptivePoint p;
+    p.patch = w.patch;
+    if (made.inputEdge < 3) {
+      const int e = made.inputEdge;
+      uint32_t wa = weldOf(idx[e]), wb = weldOf(idx[(e + 1) % 3]);
+      uint32_t k = m[size_t((e + 1) % 3)];  // parameter from corner e
+      if (wa > wb) std::swap(wa, wb), k = kOne - k;
+      p.kind = AdaptivePoint::Kind::edge;
+      p.corners[0] = representative[wa];
+      p.corners[1] = p.corners[2] = representative[wb];
+      p.weights = glm::vec3(toFloat(kOne - k), toFloat(k), 0.0f);
+      p.bary = toVec(m);
+    } else {
+      p.kind = AdaptivePoint::Kind::interior;
+      for (int k = 0; k < 3; ++k) p.corners[k] = idx[k];
+      p.weights = toVec(m);
+      p.bary = p.weights;
+    }
+    return p;
+  };
 
-  for (int round = 0; round < maxDepth && roundEnd > roundBegin; ++round) {
+  // The new edges of the round whose triangles are all[roundBegin, roundEnd), in the order first
+  // met, and each active triangle's (edgeOf). Reads only the triangles: it runs alongside the
+  // evaluation of the points made before the round.
+  auto findNewEdges = [&] {
     const size_t activeCount = roundEnd - roundBegin;
-    // 1. decisions: the round's new edges, then their decisions in one batch
     s.table.reset(firstNew, newCount, 3 * activeCount);
     s.edges.clear();
     edgeOf.resize(3 * activeCount);
@@ -328,10 +357,18 @@ void tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
         if (slot == s.edges.size()) s.edges.push_back({lo, hi});
       }
     }
+  };
+  auto nothing = [] {};
+  evaluateNew(maxDepth > 0 ? FunctionRef<void()>(findNewEdges) : FunctionRef<void()>(nothing));
+
+  for (int round = 0; round < maxDepth && roundEnd > roundBegin; ++round) {
+    const size_t activeCount = roundEnd - roundBegin;
+    // 1. decisions: the round's new edges (found during the previous evaluation), then their
+    // decisions in one batch
     decisions.assign(s.edges.size(), 0);
     if (!s.edges.empty()) split(s.edges, decisions);
     masks.assign(activeCount, 0);
-    size_t total = order.size() - activeCount, children = 0, splitEdges = 0;
+    size_t total = order.size() - activeCount, children = 0;
     for (size_t n = 0; n < activeCount; ++n) {
       unsigned mask = 0;
       for (int e = 0; e < 3; ++e) {
@@ -349,60 +386,93 @@ void tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
       out.capped = true;
       break;
     }
-    // 3, 4. midpoints and patterns
-    for (uint8_t d : decisions) splitEdges += d;
+    // 3. midpoints: their ids, in the order of the triangles (serial), then the points
     s.midpoints.assign(s.edges.size(), EdgeMidpoints{});
     s.otherInterior.clear();
-    all.reserve(roundEnd + children);  // no reallocation below: `w` stays valid
-    points.reserve(points.size() + splitEdges);
-    const uint32_t pointsBefore = uint32_t(points.size());
+    s.made.clear();
+    pointsBefore = uint32_t(points.size());
+    s.firstChild.resize(activeCount);
+    s.midpointOf.resize(3 * activeCount);
+    size_t nextChild = roundEnd;
     for (size_t n = 0; n < activeCount; ++n) {
-      if (masks[n] == 0) continue;
+      const unsigned mask = masks[n];
+      if (mask == 0) continue;
+      s.firstChild[n] = uint32_t(nextChild);
+      nextChild += size_t(kChildCount[mask]);
       const Work& w = all[roundBegin + n];
-      const auto [pattern, r] = patternFor(masks[n]);
-      uint32_t slotPoint[6];
-      Bary slotBary[6];
+      const int r = patternFor(mask).second;
       for (int i = 0; i < 3; ++i) {
         const int c = (i + r) % 3;
-        slotPoint[i] = w.point[c];
-        slotBary[i] = w.bary[c];
-        if (masks[n] & (1u << c)) {
-          const int d = (c + 1) % 3;
-          slotPoint[3 + i] = midpoint(w, c, d, edgeOf[3 * n + size_t(c)]);
-          for (int k = 0; k < 3; ++k)
-            slotBary[3 + i][size_t(k)] = (w.bary[c][size_t(k)] + w.bary[d][size_t(k)]) / 2;
-        }
-      }
-      for (int t = 0; t < pattern->count; ++t) {
-        const int* tri = pattern->tri[t];
-        Work child{w.patch, {}, {}, uint8_t(w.depth + 1), carriedEdges(tri)};
-        for (int c = 0; c < 3; ++c) {
-          child.point[c] = slotPoint[tri[c]];
-          child.bary[c] = slotBary[tri[c]];
-        }
-        all.push_back(child);
+        if (mask & (1u << c))
+          s.midpointOf[3 * n + size_t(c)] =
+              midpointId(w, uint32_t(n), c, edgeOf[3 * n + size_t(c)]);
       }
     }
-    // The output order: an active triangle stays (final) or is replaced by its children, which
-    // `all` holds in the same order.
-    nextOrder.clear();
-    nextOrder.reserve(total);
-    uint32_t child = uint32_t(roundEnd);
-    for (const uint32_t t : order) {
-      const uint8_t mask = t >= roundBegin ? masks[t - roundBegin] : 0;
-      if (mask == 0) {
-        nextOrder.push_back(t);
-        continue;
+    // 4. in parallel, each into its own slots: the new points, the children (each triangle's at
+    // firstChild), and the output order (an active triangle stays, final, or is replaced by its
+    // children)
+    points.resize(pointsBefore + s.made.size());
+    all.resize(nextChild);
+    constexpr size_t kBlock = 2048;
+    const size_t pointBlocks = (s.made.size() + kBlock - 1) / kBlock;
+    const size_t childBlocks = (activeCount + kBlock - 1) / kBlock;
+    parallelFor(1 + pointBlocks + childBlocks, [&](size_t item) {
+      if (item == 0) {
+        nextOrder.clear();
+        nextOrder.reserve(total);
+        for (const uint32_t t : order) {
+          const uint8_t mask = t >= roundBegin ? masks[t - roundBegin] : 0;
+          if (mask == 0) {
+            nextOrder.push_back(t);
+            continue;
+          }
+          for (int c = 0; c < kChildCount[mask]; ++c)
+            nextOrder.push_back(s.firstChild[t - roundBegin] + uint32_t(c));
+        }
+        return;
       }
-      for (int c = 0; c < kChildCount[mask]; ++c) nextOrder.push_back(child++);
-    }
+      if (item <= pointBlocks) {
+        const size_t b = (item - 1) * kBlock, e = std::min(s.made.size(), b + kBlock);
+        for (size_t k = b; k < e; ++k) points[pointsBefore + k] = makePoint(s.made[k]);
+        return;
+      }
+      const size_t b = (item - 1 - pointBlocks) * kBlock, e = std::min(activeCount, b + kBlock);
+      for (size_t n = b; n < e; ++n) {
+        const unsigned mask = masks[n];
+        if (mask == 0) continue;
+        const Work& w = all[roundBegin + n];
+        const auto [pattern, r] = patternFor(mask);
+        uint32_t slotPoint[6];
+        Bary slotBary[6];
+        for (int i = 0; i < 3; ++i) {
+          const int c = (i + r) % 3, d = (c + 1) % 3;
+          slotPoint[i] = w.point[c];
+          slotBary[i] = w.bary[c];
+          if (mask & (1u << c)) {
+            slotPoint[3 + i] = s.midpointOf[3 * n + size_t(c)];
+            for (int k = 0; k < 3; ++k)
+              slotBary[3 + i][size_t(k)] = (w.bary[c][size_t(k)] + w.bary[d][size_t(k)]) / 2;
+          }
+        }
+        for (int t = 0; t < pattern->count; ++t) {
+          const int* tri = pattern->tri[t];
+          Work& child = all[s.firstChild[n] + size_t(t)];
+          child = Work{w.patch, {}, {}, uint8_t(w.depth + 1), carriedEdges(tri)};
+          for (int c = 0; c < 3; ++c) {
+            child.point[c] = slotPoint[tri[c]];
+            child.bary[c] = slotBary[tri[c]];
+          }
+        }
+      }
+    });
     order.swap(nextOrder);
-    evaluateNew();
     firstNew = pointsBefore;
     newCount = uint32_t(points.size()) - pointsBefore;
     roundBegin = roundEnd;
     roundEnd = all.size();
     out.depth = round + 1;
+    evaluateNew(round + 1 < maxDepth ? FunctionRef<void()>(findNewEdges)
+                                     : FunctionRef<void()>(nothing));
   }
 }
 

@@ -369,10 +369,19 @@ void runTessellationStage(const Tessellation<EdgeFactor, Domain>& tess, Conventi
   // Per generated vertex: the points' evaluations, then the seam sides'.
   std::vector<glm::vec4>& position = s.position;
   std::vector<float>& varyings = s.varyings;
-  auto evaluate = [&](const std::vector<AdaptivePoint>& points, uint32_t first, uint32_t end) {
+  auto evaluate = [&](const std::vector<AdaptivePoint>& points, uint32_t first, uint32_t end,
+                      detail::FunctionRef<void()> alongside) {
     position.resize(end);
     varyings.resize(size_t(end) * stride);
-    detail::parallelBlocks(end - first, 512, [&](size_t b, size_t e) {
+    // The tessellator's serial preparation of the next round is one more item beside the blocks.
+    constexpr size_t kBlock = 512;
+    const size_t blocks = (end - first + kBlock - 1) / kBlock;
+    parallelFor(1 + blocks, [&](size_t item) {
+      if (item == 0) {
+        alongside();
+        return;
+      }
+      const size_t b = (item - 1) * kBlock, e = std::min(size_t(end - first), b + kBlock);
       // Runs of points share their canonical corners (a patch's interior points are made
       // together): the patch's gl_in is copied only when they change.
       TessPatch<VF> patch;

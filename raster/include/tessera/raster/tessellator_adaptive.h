@@ -141,9 +141,12 @@ class FunctionRef<R(Args...)> {
 };
 
 /// Evaluates points [first, end) of `points`: called once per batch of new points (the input
-/// vertices, then each round's midpoints), before any split decision reads them.
-using AdaptiveEvaluate =
-    FunctionRef<void(const std::vector<AdaptivePoint>& points, uint32_t first, uint32_t end)>;
+/// vertices, then each round's midpoints), before any split decision reads them. It must call
+/// `alongside()` once, before returning, and may run it at the same time as its own work, on
+/// another thread: the tessellator's preparation of the next round, which reads neither the
+/// points nor anything the evaluation writes.
+using AdaptiveEvaluate = FunctionRef<void(const std::vector<AdaptivePoint>& points, uint32_t first,
+                                          uint32_t end, FunctionRef<void()> alongside)>;
 
 /// An edge whose split decision is asked: its two point ids, a < b.
 struct AdaptiveEdge {
@@ -235,8 +238,10 @@ auto tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
         std::decay_t<std::invoke_result_t<const Evaluate&, const AdaptivePoint&>>> {
   using Point = std::decay_t<std::invoke_result_t<const Evaluate&, const AdaptivePoint&>>;
   AdaptiveTessellation<Point> out;
-  auto ev = [&](const std::vector<AdaptivePoint>& points, uint32_t first, uint32_t end) {
+  auto ev = [&](const std::vector<AdaptivePoint>& points, uint32_t first, uint32_t end,
+                detail::FunctionRef<void()> alongside) {
     for (uint32_t id = first; id < end; ++id) out.positions.push_back(evaluate(points[id]));
+    alongside();
   };
   auto sp = [&](std::span<const detail::AdaptiveEdge> edges, std::span<uint8_t> decisions) {
     for (size_t i = 0; i < edges.size(); ++i)  // serial and in order: split may be impure
