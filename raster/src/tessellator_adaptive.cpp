@@ -2,18 +2,19 @@
 //   1. every active triangle asks for the decision of each of its edges (one decision per edge
 //      for the whole tessellation, so both sides read the same one even in different rounds: a
 //      side whose triangle went final with the edge unsplit must never see its neighbour split
-//      that edge later);
+//      that edge later); the round's new edges are asked in one batch;
 //   2. the triangle count after the round is computed; over the cap, the round is not applied;
-//   3. midpoints are found or created (keyed canonically, see below) and evaluated once;
-//   4. each split triangle is replaced by its pattern, rotated onto it.
+//   3. midpoints are found or created (keyed canonically, see below);
+//   4. each split triangle is replaced by its pattern, rotated onto it;
+//   5. the new points are evaluated once each.
 // Both triangles beside an edge meet it for the first time in the same round (by induction: the
 // input edges in round 1, a half edge in the round after its parent's split, which both sides
 // make in the same round), so the point caches are needed for one round only, and are cleared.
 //
 // Which edges need a decision. A child's edge between two of its parent's corners is the
 // parent's edge, which was not split: its decision (false) is known, and the child carries it
-// (Work::carried) instead of asking again. Every other edge of a child has a midpoint made in
-// the round before as an end, so it cannot have been decided before: each round asks only for
+// (AdaptiveWork::carried) instead of asking again. Every other edge of a child has a midpoint made
+// in the round before as an end, so it cannot have been decided before: each round asks only for
 // edges whose larger point id is one of the previous round's new points. Those are kept in a
 // table for the round only (EdgeTable), hashed by that larger id so that lookups walk memory in
 // the order the points were made (the triangles that made them are visited in the same order).
@@ -32,6 +33,14 @@
 // children, in pattern order. Each round's active triangles are in that order too (the children
 // are made in the order of their parents), so they are found in `order` in the order they are
 // stored in.
+//
+// Threads. What depends on the order of the triangles runs serially: numbering the round's new
+// edges (first met, first numbered) and its new points (first made, first numbered). The rest is
+// done in parallel, each item writing only its own slots: filling in the points and the children
+// once their ids are known, rebuilding `order`, and finding the next round's edges, which runs
+// beside the evaluation of the points (the caller's, which may itself be parallel). So the result
+// never depends on the thread count. The caller's functors are only called from the calling
+// thread, apart from what `evaluate` itself does.
 #include "tessera/raster/tessellator_adaptive.h"
 
 #include <algorithm>
@@ -175,6 +184,7 @@ struct AdaptiveScratch {
   // Lookups only, never iterated: the hash order cannot reach the output.
   std::unordered_map<std::array<uint32_t, 3>, uint32_t, KeyHash> otherInterior;
   std::vector<uint8_t> masks;
+  std::vector<std::array<size_t, 2>> blockCounts;  // per block of masks
   std::vector<uint32_t> nextOrder;
   std::vector<Made> made;            // the round's new points, by id - pointsBefore
   std::vector<uint32_t> midpointOf;  // per active triangle and split edge: its midpoint's id
@@ -367,19 +377,29 @@ void tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
     // decisions in one batch
     decisions.assign(s.edges.size(), 0);
     if (!s.edges.empty()) split(s.edges, decisions);
-    masks.assign(activeCount, 0);
-    size_t total = order.size() - activeCount, children = 0;
-    for (size_t n = 0; n < activeCount; ++n) {
-      unsigned mask = 0;
-      for (int e = 0; e < 3; ++e) {
-        const uint32_t edge = edgeOf[3 * n + size_t(e)];
-        if (edge != kNone && decisions[edge]) mask |= 1u << e;
+    // Each triangle's split mask, in parallel blocks that count their split triangles and
+    // their children (integer sums: any order gives the same).
+    masks.resize(activeCount);
+    constexpr size_t kMaskBlock = 8192;
+    s.blockCounts.assign((activeCount + kMaskBlock - 1) / kMaskBlock, {0, 0});
+    parallelFor(s.blockCounts.size(), [&](size_t block) {
+      const size_t b = block * kMaskBlock, e = std::min(activeCount, b + kMaskBlock);
+      std::array<size_t, 2>& count = s.blockCounts[block];  // split triangles, their children
+      for (size_t n = b; n < e; ++n) {
+        unsigned mask = 0;
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t edge = edgeOf[3 * n + size_t(k)];
+          if (edge != kNone && decisions[edge]) mask |= 1u << k;
+        }
+        masks[n] = uint8_t(mask);
+        if (mask != 0) ++count[0], count[1] += size_t(kChildCount[mask]);
       }
-      masks[n] = uint8_t(mask);
-      total += size_t(kChildCount[mask]);
-      if (mask != 0) children += size_t(kChildCount[mask]);
-    }
+    });
+    size_t splitCount = 0, children = 0;
+    for (const std::array<size_t, 2>& count : s.blockCounts)
+      splitCount += count[0], children += count[1];
     if (children == 0) break;
+    const size_t total = order.size() - splitCount + children;
     // 2. the cap: the round is applied whole or not at all (and `all` stays indexable by
     // uint32_t)
     if (total > maxTriangles || roundEnd + children > size_t(UINT32_MAX)) {
