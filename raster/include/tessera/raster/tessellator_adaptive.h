@@ -48,12 +48,14 @@
 // varyings at one point (the seam), but never different positions.
 //
 // Exactness and determinism. Barycentric coordinates and edge parameters are dyadic (k / 2^16 at
-// depth at most 16), held as integers and converted to float exactly. The component is serial:
-// `evaluate` is called once per point in point-id order, `split` once per edge in triangle
-// order; ids and output order follow from the input alone (hash tables for lookups only, never
-// iterated; no threads). The pipeline's tessellation stage (tessellation.h) evaluates each
-// round's new points, and decides each round's new edges, in parallel through
-// detail::tessellateAdaptive. No floating-point arithmetic is done on positions here.
+// depth at most 16), held as integers and converted to float exactly. The functors are called
+// serially, from the calling thread: `evaluate` once per point in point-id order, `split` once
+// per edge in triangle order; ids and output order follow from the input alone (hash tables for
+// lookups only, never iterated). The component's own bookkeeping runs partly in parallel, each
+// item writing its own slots, so the result does not depend on the thread count. The pipeline's
+// tessellation stage (tessellation.h) evaluates each round's new points, and decides each
+// round's new edges, in parallel through detail::tessellateAdaptive. No floating-point arithmetic
+// is done on positions here.
 #pragma once
 
 #include <array>
@@ -193,8 +195,8 @@ struct AdaptiveScratchDelete {
 /// overwritten, its capacity kept).
 struct AdaptiveTopology {
   std::vector<AdaptivePoint> points;    ///< indexed by point id
-  std::vector<AdaptiveWork> triangles;  ///< in the order they went final (not the output's)
-  std::vector<uint32_t> order;          ///< output position -> index into `triangles`
+  std::vector<AdaptiveWork> triangles;  ///< every triangle made, round by round, final or not
+  std::vector<uint32_t> order;          ///< the output: output position -> index in `triangles`
   bool capped = false;                  ///< as AdaptiveMesh::capped
   int depth = 0;                        ///< as AdaptiveMesh::depth
   std::unique_ptr<AdaptiveScratch, AdaptiveScratchDelete> scratch;  ///< kept for the next run
@@ -221,7 +223,9 @@ void tessellateAdaptive(std::span<const uint32_t> indices, std::span<const uint3
 /// - `maxTriangles`: before a round is applied, the triangle count it would give is computed;
 ///   if it exceeds maxTriangles the round is not applied, `capped` is set and the result is the
 ///   mesh after the previous round: conforming and crack-free, at most maxTriangles triangles
-///   (or the input's count, if the input alone has more), never a partially applied round.
+///   (or the input's count, if the input alone has more), never a partially applied round. A
+///   round that would make 2^32 triangles or more (counting every round's) is capped the same
+///   way, whatever maxTriangles says.
 /// - `evaluate(const AdaptivePoint&) -> Point`: the point's position (any type), called exactly
 ///   once per point id, in id order.
 /// - `split(const Point& a, const Point& b) -> bool`: whether the edge from a to b is split;
