@@ -55,6 +55,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "glref_compare/gl_entry_points.h"
 #include "tessera/glref/glref.h"
 #include "tessera/raster/projection.h"
 #include "tessera/techniques/displacement.h"
@@ -65,6 +66,8 @@ extern const char displacement_tese[];
 
 using namespace tessera;
 using namespace tessera::techniques;
+
+using tessera::test::GL;
 
 namespace {
 
@@ -191,69 +194,6 @@ TessellatedSurface tessellateTessera(const PatchMesh& m, const SurfaceDerivative
 }
 
 // --- llvmpipe ------------------------------------------------------------------------------
-
-#define TESSERA_GL_FUNCTIONS(X)                                    \
-  X(PFNGLCREATESHADERPROC, CreateShader)                           \
-  X(PFNGLSHADERSOURCEPROC, ShaderSource)                           \
-  X(PFNGLCOMPILESHADERPROC, CompileShader)                         \
-  X(PFNGLGETSHADERIVPROC, GetShaderiv)                             \
-  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                   \
-  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                         \
-  X(PFNGLATTACHSHADERPROC, AttachShader)                           \
-  X(PFNGLDELETESHADERPROC, DeleteShader)                           \
-  X(PFNGLTRANSFORMFEEDBACKVARYINGSPROC, TransformFeedbackVaryings) \
-  X(PFNGLLINKPROGRAMPROC, LinkProgram)                             \
-  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                           \
-  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                 \
-  X(PFNGLUSEPROGRAMPROC, UseProgram)                               \
-  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                         \
-  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)               \
-  X(PFNGLUNIFORM1IPROC, Uniform1i)                                 \
-  X(PFNGLUNIFORM1FPROC, Uniform1f)                                 \
-  X(PFNGLUNIFORM2FPROC, Uniform2f)                                 \
-  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                   \
-  X(PFNGLGENBUFFERSPROC, GenBuffers)                               \
-  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                         \
-  X(PFNGLBINDBUFFERPROC, BindBuffer)                               \
-  X(PFNGLBUFFERDATAPROC, BufferData)                               \
-  X(PFNGLBINDBUFFERBASEPROC, BindBufferBase)                       \
-  X(PFNGLGETBUFFERSUBDATAPROC, GetBufferSubData)                   \
-  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                     \
-  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)               \
-  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                     \
-  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)             \
-  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)     \
-  X(PFNGLPATCHPARAMETERIPROC, PatchParameteri)                     \
-  X(PFNGLENABLEPROC, Enable)                                       \
-  X(PFNGLDISABLEPROC, Disable)                                     \
-  X(PFNGLGENQUERIESPROC, GenQueries)                               \
-  X(PFNGLDELETEQUERIESPROC, DeleteQueries)                         \
-  X(PFNGLBEGINQUERYPROC, BeginQuery)                               \
-  X(PFNGLENDQUERYPROC, EndQuery)                                   \
-  X(PFNGLGETQUERYOBJECTUIVPROC, GetQueryObjectuiv)                 \
-  X(PFNGLBEGINTRANSFORMFEEDBACKPROC, BeginTransformFeedback)       \
-  X(PFNGLENDTRANSFORMFEEDBACKPROC, EndTransformFeedback)           \
-  X(PFNGLDRAWELEMENTSPROC, DrawElements)                           \
-  X(PFNGLGETERRORPROC, GetError)                                   \
-  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)
-
-// The GL entry points beyond what the harness wraps.
-struct GL {
-#define TESSERA_GL_MEMBER(type, name) type name = nullptr;
-  TESSERA_GL_FUNCTIONS(TESSERA_GL_MEMBER)
-#undef TESSERA_GL_MEMBER
-  explicit GL(const glref::Context& c) {
-#define TESSERA_GL_LOAD(type, name)                  \
-  name = reinterpret_cast<type>(c.proc("gl" #name)); \
-  if (!name) throw std::runtime_error("no GL entry point gl" #name);
-    TESSERA_GL_FUNCTIONS(TESSERA_GL_LOAD)
-#undef TESSERA_GL_LOAD
-  }
-  void check(const char* what) {
-    if (const GLenum err = GetError(); err != GL_NO_ERROR)
-      throw std::runtime_error("GL error " + std::to_string(err) + " in " + what);
-  }
-};
 
 // techniques::AttributeVS: every attribute, in object space.
 const char* kVS = R"(#version 410 core

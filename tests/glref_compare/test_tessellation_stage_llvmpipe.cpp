@@ -49,11 +49,14 @@
 
 #include <glm/glm.hpp>
 
+#include "glref_compare/gl_entry_points.h"
 #include "tessera/glref/glref.h"
 #include "tessera/raster/pipeline.h"
 #include "tessera/raster/tessellation.h"
 
 using namespace tessera;
+
+using tessera::test::GL;
 
 namespace {
 
@@ -199,72 +202,6 @@ std::vector<uint8_t> coverageTessera(const VertexStageOutput& out) {
 }
 
 // --- llvmpipe --------------------------------------------------------------------------------
-
-#define TESSERA_GL_FUNCTIONS(X)                                    \
-  X(PFNGLCREATESHADERPROC, CreateShader)                           \
-  X(PFNGLSHADERSOURCEPROC, ShaderSource)                           \
-  X(PFNGLCOMPILESHADERPROC, CompileShader)                         \
-  X(PFNGLGETSHADERIVPROC, GetShaderiv)                             \
-  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                   \
-  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                         \
-  X(PFNGLATTACHSHADERPROC, AttachShader)                           \
-  X(PFNGLDELETESHADERPROC, DeleteShader)                           \
-  X(PFNGLTRANSFORMFEEDBACKVARYINGSPROC, TransformFeedbackVaryings) \
-  X(PFNGLLINKPROGRAMPROC, LinkProgram)                             \
-  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                           \
-  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                 \
-  X(PFNGLUSEPROGRAMPROC, UseProgram)                               \
-  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                         \
-  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)               \
-  X(PFNGLUNIFORM1IPROC, Uniform1i)                                 \
-  X(PFNGLGENBUFFERSPROC, GenBuffers)                               \
-  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                         \
-  X(PFNGLBINDBUFFERPROC, BindBuffer)                               \
-  X(PFNGLBUFFERDATAPROC, BufferData)                               \
-  X(PFNGLBINDBUFFERBASEPROC, BindBufferBase)                       \
-  X(PFNGLGETBUFFERSUBDATAPROC, GetBufferSubData)                   \
-  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                     \
-  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)               \
-  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                     \
-  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)             \
-  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)     \
-  X(PFNGLGENTEXTURESPROC, GenTextures)                             \
-  X(PFNGLDELETETEXTURESPROC, DeleteTextures)                       \
-  X(PFNGLBINDTEXTUREPROC, BindTexture)                             \
-  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                         \
-  X(PFNGLTEXBUFFERPROC, TexBuffer)                                 \
-  X(PFNGLPATCHPARAMETERIPROC, PatchParameteri)                     \
-  X(PFNGLENABLEPROC, Enable)                                       \
-  X(PFNGLDISABLEPROC, Disable)                                     \
-  X(PFNGLVIEWPORTPROC, Viewport)                                   \
-  X(PFNGLGENQUERIESPROC, GenQueries)                               \
-  X(PFNGLDELETEQUERIESPROC, DeleteQueries)                         \
-  X(PFNGLBEGINQUERYPROC, BeginQuery)                               \
-  X(PFNGLENDQUERYPROC, EndQuery)                                   \
-  X(PFNGLGETQUERYOBJECTUIVPROC, GetQueryObjectuiv)                 \
-  X(PFNGLBEGINTRANSFORMFEEDBACKPROC, BeginTransformFeedback)       \
-  X(PFNGLENDTRANSFORMFEEDBACKPROC, EndTransformFeedback)           \
-  X(PFNGLDRAWELEMENTSPROC, DrawElements)                           \
-  X(PFNGLGETERRORPROC, GetError)                                   \
-  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)
-
-// The GL entry points beyond what the harness wraps.
-struct GL {
-#define TESSERA_GL_MEMBER(type, name) type name = nullptr;
-  TESSERA_GL_FUNCTIONS(TESSERA_GL_MEMBER)
-#undef TESSERA_GL_MEMBER
-  explicit GL(const glref::Context& c) {
-#define TESSERA_GL_LOAD(type, name)                  \
-  name = reinterpret_cast<type>(c.proc("gl" #name)); \
-  if (!name) throw std::runtime_error("no GL entry point gl" #name);
-    TESSERA_GL_FUNCTIONS(TESSERA_GL_LOAD)
-#undef TESSERA_GL_LOAD
-  }
-  void check(const char* what) {
-    if (const GLenum err = GetError(); err != GL_NO_ERROR)
-      throw std::runtime_error("GL error " + std::to_string(err) + " in " + what);
-  }
-};
 
 const char* kVS = R"(#version 410 core
 layout(location = 0) in vec4 position;

@@ -29,10 +29,13 @@
 #include <type_traits>
 #include <vector>
 
+#include "glref_compare/gl_entry_points.h"
 #include "tessera/glref/glref.h"
 #include "tessera/raster/tessellator_gpu.h"
 
 using namespace tessera;
+
+using tessera::test::GL;
 
 namespace {
 
@@ -52,95 +55,6 @@ const char* spacingName(TessSpacing s) {
          : s == TessSpacing::fractionalOdd ? "fractional_odd_spacing"
                                            : "fractional_even_spacing";
 }
-
-// The GL entry points beyond what the harness wraps.
-struct GL {
-  PFNGLCREATESHADERPROC CreateShader;
-  PFNGLSHADERSOURCEPROC ShaderSource;
-  PFNGLCOMPILESHADERPROC CompileShader;
-  PFNGLGETSHADERIVPROC GetShaderiv;
-  PFNGLGETSHADERINFOLOGPROC GetShaderInfoLog;
-  PFNGLCREATEPROGRAMPROC CreateProgram;
-  PFNGLATTACHSHADERPROC AttachShader;
-  PFNGLDELETESHADERPROC DeleteShader;
-  PFNGLTRANSFORMFEEDBACKVARYINGSPROC TransformFeedbackVaryings;
-  PFNGLLINKPROGRAMPROC LinkProgram;
-  PFNGLGETPROGRAMIVPROC GetProgramiv;
-  PFNGLGETPROGRAMINFOLOGPROC GetProgramInfoLog;
-  PFNGLUSEPROGRAMPROC UseProgram;
-  PFNGLDELETEPROGRAMPROC DeleteProgram;
-  PFNGLGENBUFFERSPROC GenBuffers;
-  PFNGLDELETEBUFFERSPROC DeleteBuffers;
-  PFNGLBINDBUFFERPROC BindBuffer;
-  PFNGLBUFFERDATAPROC BufferData;
-  PFNGLBINDBUFFERBASEPROC BindBufferBase;
-  PFNGLGETBUFFERSUBDATAPROC GetBufferSubData;
-  PFNGLGENVERTEXARRAYSPROC GenVertexArrays;
-  PFNGLDELETEVERTEXARRAYSPROC DeleteVertexArrays;
-  PFNGLBINDVERTEXARRAYPROC BindVertexArray;
-  PFNGLVERTEXATTRIBPOINTERPROC VertexAttribPointer;
-  PFNGLENABLEVERTEXATTRIBARRAYPROC EnableVertexAttribArray;
-  PFNGLPATCHPARAMETERIPROC PatchParameteri;
-  PFNGLENABLEPROC Enable;
-  PFNGLDISABLEPROC Disable;
-  PFNGLGENQUERIESPROC GenQueries;
-  PFNGLDELETEQUERIESPROC DeleteQueries;
-  PFNGLBEGINQUERYPROC BeginQuery;
-  PFNGLENDQUERYPROC EndQuery;
-  PFNGLGETQUERYOBJECTUIVPROC GetQueryObjectuiv;
-  PFNGLBEGINTRANSFORMFEEDBACKPROC BeginTransformFeedback;
-  PFNGLENDTRANSFORMFEEDBACKPROC EndTransformFeedback;
-  PFNGLDRAWARRAYSPROC DrawArrays;
-  PFNGLGETINTEGERVPROC GetIntegerv;
-  PFNGLGETERRORPROC GetError;
-  PFNGLBINDFRAMEBUFFERPROC BindFramebuffer;
-
-  explicit GL(const glref::Context& c) {
-    auto load = [&](auto& f, const char* name) {
-      f = reinterpret_cast<std::remove_reference_t<decltype(f)>>(c.proc(name));
-      if (!f) throw std::runtime_error(std::string("no GL entry point ") + name);
-    };
-    load(CreateShader, "glCreateShader");
-    load(ShaderSource, "glShaderSource");
-    load(CompileShader, "glCompileShader");
-    load(GetShaderiv, "glGetShaderiv");
-    load(GetShaderInfoLog, "glGetShaderInfoLog");
-    load(CreateProgram, "glCreateProgram");
-    load(AttachShader, "glAttachShader");
-    load(DeleteShader, "glDeleteShader");
-    load(TransformFeedbackVaryings, "glTransformFeedbackVaryings");
-    load(LinkProgram, "glLinkProgram");
-    load(GetProgramiv, "glGetProgramiv");
-    load(GetProgramInfoLog, "glGetProgramInfoLog");
-    load(UseProgram, "glUseProgram");
-    load(DeleteProgram, "glDeleteProgram");
-    load(GenBuffers, "glGenBuffers");
-    load(DeleteBuffers, "glDeleteBuffers");
-    load(BindBuffer, "glBindBuffer");
-    load(BufferData, "glBufferData");
-    load(BindBufferBase, "glBindBufferBase");
-    load(GetBufferSubData, "glGetBufferSubData");
-    load(GenVertexArrays, "glGenVertexArrays");
-    load(DeleteVertexArrays, "glDeleteVertexArrays");
-    load(BindVertexArray, "glBindVertexArray");
-    load(VertexAttribPointer, "glVertexAttribPointer");
-    load(EnableVertexAttribArray, "glEnableVertexAttribArray");
-    load(PatchParameteri, "glPatchParameteri");
-    load(Enable, "glEnable");
-    load(Disable, "glDisable");
-    load(GenQueries, "glGenQueries");
-    load(DeleteQueries, "glDeleteQueries");
-    load(BeginQuery, "glBeginQuery");
-    load(EndQuery, "glEndQuery");
-    load(GetQueryObjectuiv, "glGetQueryObjectuiv");
-    load(BeginTransformFeedback, "glBeginTransformFeedback");
-    load(EndTransformFeedback, "glEndTransformFeedback");
-    load(DrawArrays, "glDrawArrays");
-    load(GetIntegerv, "glGetIntegerv");
-    load(GetError, "glGetError");
-    load(BindFramebuffer, "glBindFramebuffer");
-  }
-};
 
 const char* kVS = R"(#version 410 core
 layout(location = 0) in vec4 levels;  // outer 0..2, inner
