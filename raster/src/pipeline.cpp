@@ -36,12 +36,14 @@ DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride) 
   }
 
   DrawPlan plan;
+  plan.scissored = st.scissor.has_value();
   // Pixels whose centres lie inside the viewport, the scissor and the target.
   PixelRect b;
   b.x0 = std::max(0, int32_t(std::ceil(vp.x - 0.5f)));
   b.y0 = std::max(0, int32_t(std::ceil(vp.y - 0.5f)));
   b.x1 = std::min(w - 1, int32_t(std::ceil(vp.x + vp.width - 0.5f)) - 1);
   b.y1 = std::min(h - 1, int32_t(std::ceil(vp.y + vp.height - 0.5f)) - 1);
+  plan.viewportBounds = b;
   if (st.scissor) {
     // As glScissor and vkCmdSetScissor, a negative extent is an error; the offset may be any
     // int32 (GL allows negative ones), so the far edge is computed in 64 bits.
@@ -152,6 +154,95 @@ void assembleAndBin(const DrawPlan& plan, DrawScratch& scratch) {
     uint32_t count = std::min(kTrianglesPerChunk, triangles - first);
     assembleChunk(plan.assembly, vertices, scratch.clip, first, count, plan.grid, chunks[c]);
   });
+}
+
+namespace {
+// Whether triangle `tri`, clipped against the planes in `planeMask` and set up with `setup`, covers
+// window pixel (x, y): the clipTriangle, toWindow and setupTriangle that assembleChunk runs.
+bool coversPixel(const AssemblyParams& a, const VertexStageOutput& v, uint32_t tri,
+                 uint32_t planeMask, SetupParams setup, int32_t x, int32_t y, bool& frontFacing) {
+  setup.bounds = PixelRect{x, y, x, y};
+  ClipVertex c[3];
+  for (int k = 0; k < 3; ++k) {
+    c[k].position = v.position[v.triangles[size_t(tri) * 3 + size_t(k)]];
+    c[k].varyings = nullptr;
+  }
+  ClipVertex poly[kMaxClippedVertices];
+  float scratch[1];
+  int n = 3;
+  if (planeMask) {
+    n = clipTriangle(c, a.planes, planeMask, 0, poly, scratch);
+  } else {
+    for (int k = 0; k < 3; ++k) poly[k] = c[k];
+  }
+  for (int k = 1; k + 1 < n; ++k) {
+    WindowVertex w[3];
+    const ClipVertex* f[3] = {&poly[0], &poly[k], &poly[k + 1]};
+    for (int i = 0; i < 3; ++i) {
+      const glm::vec4& p = f[i]->position;
+      w[i] = toWindow(p.x, p.y, p.z, p.w, a.convention, a.viewport);
+    }
+    TriangleSetup t;
+    if (setupTriangle(setup, w, t) && covers(t, x, y)) {
+      frontFacing = t.frontFacing;
+      return true;
+    }
+  }
+  return false;
+}
+}  // namespace
+
+void traceMissedPrimitives(const DrawPlan& plan, const DrawScratch& scratch, int32_t x, int32_t y,
+                           uint32_t drawIndex, std::vector<PrimitiveRecord>& out,
+                           uint32_t& sequence) {
+  const AssemblyParams& a = plan.assembly;
+  const VertexStageOutput& v = scratch.vertices;
+  if (x < 0 || y < 0 || x >= plan.target.width || y >= plan.target.height) return;
+  // The footprint: clipped only where w would reach zero (and at the guard band, far from any
+  // pixel), never culled, never scissored.
+  const uint32_t footprintPlanes = ((1u << ClipPlanes::kCount) - 1u) & ~0x3u;
+  SetupParams open = a.setup;
+  open.cullMode = CullMode::none;
+  const auto inside = [](const PixelRect& r, int32_t px, int32_t py) {
+    return px >= r.x0 && px <= r.x1 && py >= r.y0 && py <= r.y1;
+  };
+  const uint32_t triangles = uint32_t(v.triangles.size() / 3);
+  for (uint32_t tri = 0; tri < triangles; ++tri) {
+    const uint32_t* idx = &v.triangles[size_t(tri) * 3];
+    uint32_t orCode = 0;
+    bool finiteAll = true;
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec4& p = v.position[idx[k]];
+      finiteAll = finiteAll && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
+                  std::isfinite(p.w);
+      if (finiteAll) orCode |= a.planes.outcode(p);
+    }
+    if (!finiteAll) continue;  // no footprint to speak of (counted in DrawStats::dropped)
+    bool facing = true;
+    if (!coversPixel(a, v, tri, footprintPlanes & orCode, open, x, y, facing)) continue;
+    // As the pipeline does it: clipped against the planes it crosses, culled, in the bounds.
+    bool drawnFacing = true;
+    const bool drawn =
+        inside(plan.bounds, x, y) && coversPixel(a, v, tri, orCode, a.setup, x, y, drawnFacing);
+    if (drawn) continue;  // its fragment is in the history
+    PrimitiveRecord r;
+    r.drawIndex = drawIndex;
+    r.primitiveId = v.primitiveId.empty() ? tri : v.primitiveId[tri];
+    r.frontFacing = facing;
+    bool clippedFacing = true;
+    if (!coversPixel(a, v, tri, orCode, open, x, y, clippedFacing)) {
+      r.reason = PrimitiveRecord::Reason::clipped;
+    } else if (!coversPixel(a, v, tri, orCode, a.setup, x, y, clippedFacing)) {
+      r.reason = facing ? PrimitiveRecord::Reason::culledFrontFacing
+                        : PrimitiveRecord::Reason::culledBackFacing;
+    } else if (!inside(plan.viewportBounds, x, y)) {
+      r.reason = PrimitiveRecord::Reason::outsideViewport;
+    } else {
+      r.reason = PrimitiveRecord::Reason::scissored;
+    }
+    r.sequence = sequence++;
+    out.push_back(r);
+  }
 }
 
 }  // namespace tessera::detail

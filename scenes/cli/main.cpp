@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +32,7 @@
 #include "tessera/raster/tessellator_adaptive.h"
 #include "tessera/raster/threading.h"
 #include "tessera/scenes/environment.h"
+#include "tessera/scenes/pixel_history.h"
 #include "tessera/scenes/render.h"
 #include "tessera/scenes/scene.h"
 #include "tessera/shading/color.h"
@@ -105,6 +107,10 @@ options:
   --repeat N            time N frames after one warm-up; prints one JSON line on stdout
   --scalar              use the scalar reference lanes instead of SIMD (same bytes)
   --quiet               no progress or notes on stderr
+  --pixel X,Y           print the pixel's history on stdout (output-image coordinates, (0, 0)
+                        top-left): every fragment, what happened to it, its inputs, texture
+                        lookups and output, and the primitives culled or clipped there
+  --json                with --pixel: the history as JSON
 
 exit status: 0 success, 1 failure (file, scene), 2 bad arguments
 )";
@@ -124,6 +130,8 @@ struct Options {
   std::string env;
   std::string displace;
   bool subdivideGiven = false;
+  std::optional<std::array<int, 2>> pixel;  // --pixel: trace this pixel's history
+  bool json = false;
 };
 
 scene::Displacement& displacement(Options& o) {
@@ -249,6 +257,14 @@ void applyOption(Options& o, const std::vector<std::string>& args, size_t& i) {
     o.repeat = parseInt(a, value(), 1, 100000);
   } else if (a == "--quiet") {
     o.quiet = true;
+  } else if (a == "--pixel") {
+    const std::vector<float> xy = parseFloats("--pixel", value(), 2);
+    if (xy[0] != std::floor(xy[0]) || xy[1] != std::floor(xy[1]) || xy[0] < 0 || xy[1] < 0 ||
+        xy[0] > float(kMaxTargetSize) || xy[1] > float(kMaxTargetSize))
+      throw UsageError("--pixel takes X,Y: two integers from 0, got '" + args[i] + "'");
+    o.pixel = std::array<int, 2>{int(xy[0]), int(xy[1])};
+  } else if (a == "--json") {
+    o.json = true;
   } else if (a == "--scalar") {
     o.scalar = true;
   } else if (a == "--env") {
@@ -471,6 +487,16 @@ Options parseRender(const std::vector<std::string>& args) {
       throw UsageError(std::string("--param ") + e.what());
     }
   }
+  if (o.pixel) {
+    if ((*o.pixel)[0] >= o.settings.width || (*o.pixel)[1] >= o.settings.height)
+      throw UsageError("--pixel " + std::to_string((*o.pixel)[0]) + "," +
+                       std::to_string((*o.pixel)[1]) + " lies outside the " +
+                       std::to_string(o.settings.width) + "x" + std::to_string(o.settings.height) +
+                       " image");
+    if (o.repeat) throw UsageError("--pixel traces one frame: it cannot be combined with --repeat");
+  } else if (o.json) {
+    throw UsageError("--json needs --pixel (the history it formats)");
+  }
   if (o.out.empty()) {
     o.out =
         !o.sceneFileOutput.empty() ? o.sceneFileOutput : fs::path(o.input).stem().string() + ".png";
@@ -620,19 +646,42 @@ void run(const Options& o) {
 
   std::vector<double> times;
   DrawStats stats;
+  // --pixel: the frame is rendered once, traced; the same functors and pipeline as an untraced
+  // frame, so the image written is the one an untraced render writes (a test checks it).
+  PixelTrace trace;
+  if (o.pixel) trace.x = (*o.pixel)[0], trace.y = (*o.pixel)[1];
   const int frames = o.repeat ? o.repeat + 1 : 1;  // the first of a timed run is the warm-up
   {
     ProgressBar bar(showProgress,
                     o.repeat ? "rendering " + std::to_string(frames) + " frames" : "rendering");
     for (int f = 0; f < frames; ++f) {
       const auto a = std::chrono::steady_clock::now();
-      stats = renderer.render(color, depth, [&](size_t done, size_t total) {
-        bar.update((double(f) + double(done) / double(total)) / double(frames));
-      });
+      stats = renderer.render(
+          color, depth,
+          [&](size_t done, size_t total) {
+            bar.update((double(f) + double(done) / double(total)) / double(frames));
+          },
+          o.pixel ? &trace : nullptr);
       const auto b = std::chrono::steady_clock::now();
       if (o.repeat && f > 0)
         times.push_back(std::chrono::duration<double, std::milli>(b - a).count());
     }
+  }
+  if (o.pixel) {
+    scene::PixelHistoryFrame frame;
+    frame.width = o.settings.width;
+    frame.height = o.settings.height;
+    frame.convention = o.settings.convention;
+    frame.format = color.format();
+    frame.shading = o.settings.view == scene::View::shaded
+                        ? "technique " + o.settings.technique
+                        : "view " + std::string(scene::viewName(o.settings.view));
+    frame.drawLabels = renderer.drawLabels();
+    frame.finalColor = color.read(trace.x, trace.y);
+    const std::string history =
+        o.json ? scene::pixelHistoryJson(trace, frame) : scene::pixelHistoryText(trace, frame);
+    std::fputs(history.c_str(), stdout);
+    std::fflush(stdout);
   }
   writeOutput(outputImage(color, o), o.out);
   const scene::SceneRenderer::TessellationTotals& tess = renderer.lastTessellation();

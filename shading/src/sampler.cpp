@@ -37,14 +37,16 @@ std::atomic<bool> gAvx2{avx2Default()};
 // Levels are filtered in "stored units" (codes for UNORM8); the border colour is converted to
 // them with `border` (the border colour times the divisor). `off` is added to the integer texel
 // coordinates (before wrapping), as the spec adds the instruction's offset to (u, v).
+template <class Log = NoTexelLog>
 glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, const glm::vec4& border,
-                         Filter filter, float sc, float tc, glm::ivec2 off) {
+                         Filter filter, float sc, float tc, glm::ivec2 off, Log log = {}) {
   const float u = sc * float(lv.width), v = tc * float(lv.height);
   if (filter == Filter::nearest) {
     int32_t i = wrap(s.addressModeU, toTexelInt(std::floor(u)) + off.x, lv.width);
     int32_t j = wrap(s.addressModeV, toTexelInt(std::floor(v)) + off.y, lv.height);
-    if (i < 0 || j < 0) return border;
-    return decode(lv, i, j);
+    const glm::vec4 c = (i < 0 || j < 0) ? border : decode(lv, i, j);
+    log.read(-1, i, j, 0, 1.0f, c, i < 0 || j < 0);
+    return c;
   }
   // u - 0.5, snapped to subTexelPrecisionBits when that is on.
   const float up = linearCoord(s, u), vp = linearCoord(s, v);
@@ -61,24 +63,33 @@ glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, const glm::vec4&
   // Vulkan's weights: (1-a)(1-b), a(1-b), (1-a)b, ab; summed in pairs.
   const float w00 = (1.0f - a) * (1.0f - b), w10 = a * (1.0f - b);
   const float w01 = (1.0f - a) * b, w11 = a * b;
+  log.read(-1, iw0, jw0, 0, w00, c00, iw0 < 0 || jw0 < 0);
+  log.read(-1, iw1, jw0, 0, w10, c10, iw1 < 0 || jw0 < 0);
+  log.read(-1, iw0, jw1, 0, w01, c01, iw0 < 0 || jw1 < 0);
+  log.read(-1, iw1, jw1, 0, w11, c11, iw1 < 0 || jw1 < 0);
   glm::vec4 r;
   for (int ch = 0; ch < 4; ++ch)
     r[ch] = (w00 * c00[ch] + w10 * c10[ch]) + (w01 * c01[ch] + w11 * c11[ch]);
   return r;
 }
 
+template <class Record = NoRecord>
 glm::vec4 sampleRef(const Texture2D& tex, const Sampler& s, float u, float v, float lambda,
-                    glm::ivec2 off) {
+                    glm::ivec2 off, Record rec = {}) {
   LevelChoice c = chooseLevels(tex.levels(), s, lambda);
+  rec.choice(c, lambda);
   const glm::vec4 div = divisorOf(tex);
   const glm::vec4 border(s.borderColor.x * div.x, s.borderColor.y * div.y, s.borderColor.z * div.z,
                          s.borderColor.w * div.w);
-  glm::vec4 r = sampleLevelRef(view(tex, c.hi), s, border, c.filter, u, v, off);
+  glm::vec4 r = sampleLevelRef(view(tex, c.hi), s, border, c.filter, u, v, off,
+                               rec.level(c.hi, c.lo != c.hi ? 1.0f - c.delta : 1.0f, div));
   if (c.lo != c.hi) {
-    glm::vec4 lo = sampleLevelRef(view(tex, c.lo), s, border, c.filter, u, v, off);
+    glm::vec4 lo = sampleLevelRef(view(tex, c.lo), s, border, c.filter, u, v, off,
+                                  rec.level(c.lo, c.delta, div));
     for (int ch = 0; ch < 4; ++ch) r[ch] = (1.0f - c.delta) * r[ch] + c.delta * lo[ch];
   }
   for (int ch = 0; ch < 4; ++ch) r[ch] = r[ch] / div[ch];
+  rec.result(r);
   return r;
 }
 
@@ -170,7 +181,33 @@ glm::vec<4, T> perLane(const Texture2D& tex, const Sampler& s, T u, T v, T lambd
   return glm::vec<4, T>(T::load(c[0]), T::load(c[1]), T::load(c[2]), T::load(c[3]));
 }
 
+// perLane, recording the traced lane's lookup (lookup_trace.h).
+template <class T>
+glm::vec<4, T> perLaneTraced(const Texture2D& tex, const Sampler& s, T u, T v, T lambda,
+                             glm::ivec2 off, LookupTrace& trace) {
+  alignas(16) float c[4][4];
+  for (int lane = 0; lane < 4; ++lane) {
+    glm::vec4 r;
+    if (lane == trace.lane) {
+      TextureLookup l;
+      l.kind = TextureLookup::Kind::texture2D;
+      l.coord = glm::vec3(u[lane], v[lane], 0.0f);
+      r = sampleRef(tex, s, u[lane], v[lane], lambda[lane], off, LookupRecord{&l});
+      trace.lookups.push_back(std::move(l));
+    } else {
+      r = sampleRef(tex, s, u[lane], v[lane], lambda[lane], off);
+    }
+    for (int ch = 0; ch < 4; ++ch) c[ch][lane] = r[ch];
+  }
+  return glm::vec<4, T>(T::load(c[0]), T::load(c[1]), T::load(c[2]), T::load(c[3]));
+}
+
+thread_local LookupTrace* tActiveLookupTrace = nullptr;
+
 }  // namespace
+
+LookupTrace* activeLookupTrace() { return tActiveLookupTrace; }
+void setActiveLookupTrace(LookupTrace* trace) { tActiveLookupTrace = trace; }
 
 bool avx2Enabled() { return gAvx2.load(); }
 void setAvx2Enabled(bool on) {
@@ -181,6 +218,8 @@ void setAvx2Enabled(bool on) {
 template <>
 glm::vec<4, scalar::qfloat> sample2D(const Texture2D& tex, const Sampler& s, scalar::qfloat u,
                                      scalar::qfloat v, scalar::qfloat lambda, glm::ivec2 offset) {
+  if (LookupTrace* trace = tActiveLookupTrace) [[unlikely]]
+    return perLaneTraced(tex, s, u, v, lambda, offset, *trace);
   return perLane(tex, s, u, v, lambda, offset);
 }
 
@@ -188,7 +227,10 @@ template <>
 glm::vec<4, simd::qfloat> sample2D(const Texture2D& tex, const Sampler& s, simd::qfloat u,
                                    simd::qfloat v, simd::qfloat lambda, glm::ivec2 offset) {
   // The fast path: one lambda for the quad (the default per-quad LOD), linear filtering of UNORM8
-  // texels without border colour. Everything else goes lane by lane through the reference.
+  // texels without border colour. Everything else goes lane by lane through the reference, and
+  // so does a traced lookup (the same bits: the kernels below are exact twins of the reference).
+  if (LookupTrace* trace = tActiveLookupTrace) [[unlikely]]
+    return perLaneTraced(tex, s, u, v, lambda, offset, *trace);
   const float l0 = lambda[0];
   const bool uniform = all(lambda == simd::qfloat(l0));
   const bool fastFormat = isByteFormat(tex.format()) && !tex.srgb();
@@ -228,10 +270,11 @@ glm::vec<4, simd::qfloat> sample2DHinted(const Texture2D& tex, const Sampler& s,
   // result is kept only when it is exactly the computation sample2D would do (levels floor(d) and
   // floor(d) + 1 mixed by d - floor(d), as chooseLevels picks them); otherwise sample2D runs.
   const int q = tex.levels() - 1;
-  if (q >= 1 && s.mipmapMode == MipmapMode::linear && s.minFilter == Filter::linear &&
-      s.magFilter == Filter::linear && isByteFormat(tex.format()) && !tex.srgb() &&
-      tex.isPowerOfTwo() && s.addressModeU == AddressMode::repeat &&
-      s.addressModeV == AddressMode::repeat && gAvx2.load(std::memory_order_relaxed)) {
+  if (q >= 1 && !tActiveLookupTrace && s.mipmapMode == MipmapMode::linear &&
+      s.minFilter == Filter::linear && s.magFilter == Filter::linear &&
+      isByteFormat(tex.format()) && !tex.srgb() && tex.isPowerOfTwo() &&
+      s.addressModeU == AddressMode::repeat && s.addressModeV == AddressMode::repeat &&
+      gAvx2.load(std::memory_order_relaxed)) {
     const int fl = levelHint < 0 ? 0 : (levelHint > q - 1 ? q - 1 : levelHint);
     const float l0 = lambda[0];
     const float d = linearMipCoordinate(q, s, l0);

@@ -10,6 +10,7 @@
 
 #include "tessera/shading/color.h"
 #include "tessera/shading/glsl.h"
+#include "tessera/shading/lookup_trace.h"
 #include "tessera/shading/sampler.h"
 #include "tessera/shading/texture.h"
 
@@ -151,6 +152,55 @@ inline LevelChoice chooseLevels(int levels, const Sampler& s, float lambda) {
 inline float linearCoord(const Sampler& s, float u) {
   return snapToBits(u - 0.5f, precisionBits(s.subTexelPrecisionBits));
 }
+
+// --- Recording the texels a lookup reads (lookup_trace.h)
+// ------------------------------------------ The reference kernels take a recorder: NoRecord
+// compiles to nothing; LookupRecord fills a TextureLookup from inside the filter, with the weights
+// the filter multiplies by.
+
+/// A level's texel log: read() is called for each texel with its weight within the level.
+struct NoTexelLog {
+  void read(int, int32_t, int32_t, int32_t, float, const glm::vec4&, bool, bool = false) const {}
+};
+struct TexelLog {
+  TextureLookup* lookup;
+  int level;
+  float levelWeight;  // the level's weight in the result
+  glm::vec4 divisor;  // stored units -> values
+  void read(int face, int32_t x, int32_t y, int32_t z, float w, const glm::vec4& stored,
+            bool border, bool corner = false) const {
+    TexelRead t;
+    t.level = level;
+    t.face = face;
+    t.x = x, t.y = y, t.z = z;
+    t.weight = levelWeight * w;
+    t.value = stored / divisor;
+    t.border = border;
+    t.cornerAverage = corner;
+    lookup->texels.push_back(t);
+  }
+};
+
+struct NoRecord {
+  void choice(const LevelChoice&, float) const {}
+  NoTexelLog level(int, float, const glm::vec4&) const { return {}; }
+  void result(const glm::vec4&) const {}
+};
+struct LookupRecord {
+  TextureLookup* lookup;
+  void choice(const LevelChoice& c, float lambda) const {
+    lookup->lambda = lambda;
+    lookup->magnified = lambda <= 0.0f;
+    lookup->linear = c.filter == Filter::linear;
+    lookup->levelHi = c.hi;
+    lookup->levelLo = c.lo;
+    lookup->levelDelta = c.delta;
+  }
+  TexelLog level(int l, float weight, const glm::vec4& divisor) const {
+    return {lookup, l, weight, divisor};
+  }
+  void result(const glm::vec4& r) const { lookup->result = r; }
+};
 
 }  // namespace sampling
 }  // namespace tessera::detail

@@ -173,16 +173,19 @@ LevelView view3D(const Texture3D& tex, int level) {
   return v;
 }
 
+template <class Log = NoTexelLog>
 glm::vec4 sampleLevel3D(const LevelView& lv, const Sampler3D& s3, const glm::vec4& border,
-                        Filter filter, glm::vec3 p, glm::ivec3 off) {
+                        Filter filter, glm::vec3 p, glm::ivec3 off, Log log = {}) {
   const Sampler& s = s3.sampler;
   const float u = p.x * float(lv.width), v = p.y * float(lv.height), w = p.z * float(lv.depth);
   if (filter == Filter::nearest) {
     const int32_t i = wrap(s.addressModeU, toTexelInt(floor(u)) + off.x, lv.width);
     const int32_t j = wrap(s.addressModeV, toTexelInt(floor(v)) + off.y, lv.height);
     const int32_t k = wrap(s3.addressModeW, toTexelInt(floor(w)) + off.z, lv.depth);
-    if (i < 0 || j < 0 || k < 0) return border;
-    return decode(lv, i, j, k);
+    const bool outside = i < 0 || j < 0 || k < 0;
+    const glm::vec4 c = outside ? border : decode(lv, i, j, k);
+    log.read(-1, i, j, k, 1.0f, c, outside);
+    return c;
   }
   // u - 0.5 etc., snapped to subTexelPrecisionBits when that is on.
   const float up = linearCoord(s, u), vp = linearCoord(s, v), wp = linearCoord(s, w);
@@ -204,6 +207,7 @@ glm::vec4 sampleLevel3D(const LevelView& lv, const Sampler3D& s3, const glm::vec
     const int32_t i = is[di], j = js[dj], k = ks[dk];
     c[n] = (i < 0 || j < 0 || k < 0) ? border : decode(lv, i, j, k);
     wt[n] = (wa[di] * wb[dj]) * wg[dk];
+    log.read(-1, i, j, k, wt[n], c[n], i < 0 || j < 0 || k < 0);
   }
   glm::vec4 r;
   for (int ch = 0; ch < 4; ++ch) {
@@ -213,19 +217,39 @@ glm::vec4 sampleLevel3D(const LevelView& lv, const Sampler3D& s3, const glm::vec
   return r;
 }
 
+template <class Record = NoRecord>
+glm::vec4 sample3DRef(const Texture3D& tex, const Sampler3D& s, glm::vec3 p, float lambda,
+                      glm::ivec3 offset, Record rec = {}) {
+  const LevelChoice lc = chooseLevels(tex.levels(), s.sampler, lambda);
+  rec.choice(lc, lambda);
+  const glm::vec4 div = divisorOf(tex.format());
+  const glm::vec4 border = s.sampler.borderColor * div;
+  glm::vec4 r = sampleLevel3D(view3D(tex, lc.hi), s, border, lc.filter, p, offset,
+                              rec.level(lc.hi, lc.lo != lc.hi ? 1.0f - lc.delta : 1.0f, div));
+  if (lc.lo != lc.hi) {
+    const glm::vec4 lo = sampleLevel3D(view3D(tex, lc.lo), s, border, lc.filter, p, offset,
+                                       rec.level(lc.lo, lc.delta, div));
+    for (int ch = 0; ch < 4; ++ch) r[ch] = (1.0f - lc.delta) * r[ch] + lc.delta * lo[ch];
+  }
+  for (int ch = 0; ch < 4; ++ch) r[ch] = r[ch] / div[ch];
+  rec.result(r);
+  return r;
+}
+
 }  // namespace
 
 glm::vec4 sample3DLane(const Texture3D& tex, const Sampler3D& s, glm::vec3 p, float lambda,
                        glm::ivec3 offset) {
-  const LevelChoice lc = chooseLevels(tex.levels(), s.sampler, lambda);
-  const glm::vec4 div = divisorOf(tex.format());
-  const glm::vec4 border = s.sampler.borderColor * div;
-  glm::vec4 r = sampleLevel3D(view3D(tex, lc.hi), s, border, lc.filter, p, offset);
-  if (lc.lo != lc.hi) {
-    const glm::vec4 lo = sampleLevel3D(view3D(tex, lc.lo), s, border, lc.filter, p, offset);
-    for (int ch = 0; ch < 4; ++ch) r[ch] = (1.0f - lc.delta) * r[ch] + lc.delta * lo[ch];
-  }
-  for (int ch = 0; ch < 4; ++ch) r[ch] = r[ch] / div[ch];
+  return sample3DRef(tex, s, p, lambda, offset);
+}
+
+glm::vec4 sample3DLaneTraced(const Texture3D& tex, const Sampler3D& s, glm::vec3 p, float lambda,
+                             glm::ivec3 offset, LookupTrace& trace) {
+  TextureLookup l;
+  l.kind = TextureLookup::Kind::texture3D;
+  l.coord = p;
+  const glm::vec4 r = sample3DRef(tex, s, p, lambda, offset, LookupRecord{&l});
+  trace.lookups.push_back(std::move(l));
   return r;
 }
 

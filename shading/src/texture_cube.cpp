@@ -273,8 +273,9 @@ float cubeLambdaBase(const Sampler& s, int32_t size, glm::vec3 dir, glm::vec3 dP
 namespace {
 
 // One face level's bilinear or nearest sample in stored units (see sampling_common.h).
+template <class Log = NoTexelLog>
 glm::vec4 sampleFaceLevel(const TextureCube& tex, const CubeSampler& cs, int face, int level,
-                          Filter filter, float s, float t, const glm::vec4& border) {
+                          Filter filter, float s, float t, const glm::vec4& border, Log log = {}) {
   const LevelView lv = view(tex.face(face), level);
   const int32_t n = lv.width;
   const Sampler& sm = cs.sampler;
@@ -287,29 +288,42 @@ glm::vec4 sampleFaceLevel(const TextureCube& tex, const CubeSampler& cs, int fac
     if (!cs.seamless) {
       const int32_t i = wrap(sm.addressModeU, toTexelInt(floor(u)), n);
       const int32_t j = wrap(sm.addressModeV, toTexelInt(floor(v)), n);
-      return (i < 0 || j < 0) ? border : decode(lv, i, j);
+      const glm::vec4 c = (i < 0 || j < 0) ? border : decode(lv, i, j);
+      log.read(face, i, j, 0, 1.0f, c, i < 0 || j < 0);
+      return c;
     }
     // Nearest filtering within a level clamps to the edge (the spec).
     int32_t i = toTexelInt(floor(u)), j = toTexelInt(floor(v));
     i = i < 0 ? 0 : (i >= n ? n - 1 : i);
     j = j < 0 ? 0 : (j >= n ? n - 1 : j);
-    return decode(lv, i, j);
+    const glm::vec4 c = decode(lv, i, j);
+    log.read(face, i, j, 0, 1.0f, c, false);
+    return c;
   }
   const float up = linearCoord(sm, u), vp = linearCoord(sm, v);  // subTexelPrecisionBits
   const float fu = floor(up), fv = floor(vp);
   const float a = up - fu, b = vp - fv;
   const int32_t i0 = toTexelInt(fu), j0 = toTexelInt(fv);
   glm::vec4 c[4];  // (i0, j0), (i0 + 1, j0), (i0, j0 + 1), (i0 + 1, j0 + 1)
+  // Where each was read (for the trace): face, i, j; face -1 with i = -1: the border colour.
+  int rf[4];
+  int32_t ri[4], rj[4];
   if (!cs.seamless) {
     const int32_t iw0 = wrap(sm.addressModeU, i0, n), iw1 = wrap(sm.addressModeU, i0 + 1, n);
     const int32_t jw0 = wrap(sm.addressModeV, j0, n), jw1 = wrap(sm.addressModeV, j0 + 1, n);
     auto fetch = [&](int32_t i, int32_t j) { return (i < 0 || j < 0) ? border : decode(lv, i, j); };
     c[0] = fetch(iw0, jw0), c[1] = fetch(iw1, jw0), c[2] = fetch(iw0, jw1), c[3] = fetch(iw1, jw1);
+    for (int k = 0; k < 4; ++k) {
+      rf[k] = face;
+      ri[k] = (k & 1) ? iw1 : iw0;
+      rj[k] = (k >> 1) ? jw1 : jw0;
+    }
   } else {
     int corner = -1;
     for (int k = 0; k < 4; ++k) {
       const int32_t i = i0 + (k & 1), j = j0 + (k >> 1);
       const bool offI = i < 0 || i >= n, offJ = j < 0 || j >= n;
+      rf[k] = face, ri[k] = i, rj[k] = j;
       if (!offI && !offJ) {
         c[k] = decode(lv, i, j);
       } else if (offI && offJ) {
@@ -319,6 +333,7 @@ glm::vec4 sampleFaceLevel(const TextureCube& tex, const CubeSampler& cs, int fac
         int32_t i2, j2;
         cubeAdjacentTexel(face, i, j, n, f2, i2, j2);
         c[k] = decode(view(tex.face(f2), level), i2, j2);
+        rf[k] = f2, ri[k] = i2, rj[k] = j2;
       }
     }
     if (corner >= 0) {
@@ -331,9 +346,35 @@ glm::vec4 sampleFaceLevel(const TextureCube& tex, const CubeSampler& cs, int fac
   }
   const float w00 = (1.0f - a) * (1.0f - b), w10 = a * (1.0f - b);
   const float w01 = (1.0f - a) * b, w11 = a * b;
+  const float w[4] = {w00, w10, w01, w11};
+  for (int k = 0; k < 4; ++k) {
+    const bool border = !cs.seamless && (ri[k] < 0 || rj[k] < 0);
+    const bool corner = cs.seamless && (ri[k] < 0 || ri[k] >= n) && (rj[k] < 0 || rj[k] >= n);
+    log.read(rf[k], ri[k], rj[k], 0, w[k], c[k], border, corner);
+  }
   glm::vec4 r;
   for (int ch = 0; ch < 4; ++ch)
     r[ch] = (w00 * c[0][ch] + w10 * c[1][ch]) + (w01 * c[2][ch] + w11 * c[3][ch]);
+  return r;
+}
+
+template <class Record = NoRecord>
+glm::vec4 sampleCube(const TextureCube& tex, const CubeSampler& cs, glm::vec3 dir, float lambda,
+                     Record rec = {}) {
+  const CubeCoords cc = cubeFaceCoords(dir);
+  const LevelChoice lc = chooseLevels(tex.levels(), cs.sampler, lambda);
+  rec.choice(lc, lambda);
+  const glm::vec4 div = divisorOf(tex.face(0));
+  const glm::vec4 border = cs.sampler.borderColor * div;
+  glm::vec4 r = sampleFaceLevel(tex, cs, cc.face, lc.hi, lc.filter, cc.s, cc.t, border,
+                                rec.level(lc.hi, lc.lo != lc.hi ? 1.0f - lc.delta : 1.0f, div));
+  if (lc.lo != lc.hi) {
+    const glm::vec4 lo = sampleFaceLevel(tex, cs, cc.face, lc.lo, lc.filter, cc.s, cc.t, border,
+                                         rec.level(lc.lo, lc.delta, div));
+    for (int ch = 0; ch < 4; ++ch) r[ch] = (1.0f - lc.delta) * r[ch] + lc.delta * lo[ch];
+  }
+  for (int ch = 0; ch < 4; ++ch) r[ch] = r[ch] / div[ch];
+  rec.result(r);
   return r;
 }
 
@@ -341,16 +382,19 @@ glm::vec4 sampleFaceLevel(const TextureCube& tex, const CubeSampler& cs, int fac
 
 glm::vec4 sampleCubeLane(const TextureCube& tex, const CubeSampler& cs, glm::vec3 dir,
                          float lambda) {
+  return sampleCube(tex, cs, dir, lambda);
+}
+
+glm::vec4 sampleCubeLaneTraced(const TextureCube& tex, const CubeSampler& cs, glm::vec3 dir,
+                               float lambda, LookupTrace& trace) {
+  TextureLookup l;
+  l.kind = TextureLookup::Kind::cube;
+  l.coord = dir;
   const CubeCoords cc = cubeFaceCoords(dir);
-  const LevelChoice lc = chooseLevels(tex.levels(), cs.sampler, lambda);
-  const glm::vec4 div = divisorOf(tex.face(0));
-  const glm::vec4 border = cs.sampler.borderColor * div;
-  glm::vec4 r = sampleFaceLevel(tex, cs, cc.face, lc.hi, lc.filter, cc.s, cc.t, border);
-  if (lc.lo != lc.hi) {
-    const glm::vec4 lo = sampleFaceLevel(tex, cs, cc.face, lc.lo, lc.filter, cc.s, cc.t, border);
-    for (int ch = 0; ch < 4; ++ch) r[ch] = (1.0f - lc.delta) * r[ch] + lc.delta * lo[ch];
-  }
-  for (int ch = 0; ch < 4; ++ch) r[ch] = r[ch] / div[ch];
+  l.face = cc.face;
+  l.faceCoord = glm::vec2(cc.s, cc.t);
+  const glm::vec4 r = sampleCube(tex, cs, dir, lambda, LookupRecord{&l});
+  trace.lookups.push_back(std::move(l));
   return r;
 }
 

@@ -13,7 +13,7 @@ extern const char emnm_frag[];
 
 namespace {
 
-class EmnmProgram final : public Program {
+class EmnmProgram final : public TraceableProgram {
  public:
   EmnmProgram(const ParameterValues& v, const FrameInputs& frame) : frame_(frame) {
     if (!frame.environment) throw ParameterError("emnm needs an environment (--env)");
@@ -24,12 +24,13 @@ class EmnmProgram final : public Program {
     u_.orthographic = frame.orthographic;
     u_.towardsViewer = worldDirection(frame, glm::vec3(0.0f, 0.0f, 1.0f));
   }
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
-    return tessera::draw(call, fb, lit::EnvVS{&s}, emnm::FS{&s.material, &u_});
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
+    return tessera::drawTraceable(call, fb, lit::EnvVS{&s}, emnm::FS{&s.material, &u_}, trace);
   }
   bool hasBackground() const override { return true; }
-  DrawStats drawBackground(const Framebuffer& fb) const override {
-    return drawEnvironmentBackground(fb, frame_, u_.radiance);
+  DrawStats renderBackground(const Framebuffer& fb, PixelTrace* trace) const override {
+    return drawEnvironmentBackground(fb, frame_, u_.radiance, trace);
   }
 
  private:

@@ -14,7 +14,7 @@ extern const char lit_frag[];
 
 namespace {
 
-class LitProgram final : public Program {
+class LitProgram final : public TraceableProgram {
  public:
   LitProgram(const ParameterValues& values, const FrameInputs& frame) : frame_(frame) {
     light_.toLight = worldDirection(frame, values.vec3("light"));
@@ -30,20 +30,26 @@ class LitProgram final : public Program {
     }
   }
 
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
     const bool mask = s.material.alphaMode == AlphaMode::mask;
     if (frame_.environment) {
       if (mask)
-        return tessera::draw(call, fb, lit::EnvVS{&s}, lit::EnvFS<true>{&s.material, &image_});
-      return tessera::draw(call, fb, lit::EnvVS{&s}, lit::EnvFS<false>{&s.material, &image_});
+        return tessera::drawTraceable(call, fb, lit::EnvVS{&s},
+                                      lit::EnvFS<true>{&s.material, &image_}, trace);
+      return tessera::drawTraceable(call, fb, lit::EnvVS{&s},
+                                    lit::EnvFS<false>{&s.material, &image_}, trace);
     }
-    if (mask) return tessera::draw(call, fb, lit::VS{&s}, lit::FS<true>{&s.material, light_});
-    return tessera::draw(call, fb, lit::VS{&s}, lit::FS<false>{&s.material, light_});
+    if (mask)
+      return tessera::drawTraceable(call, fb, lit::VS{&s}, lit::FS<true>{&s.material, light_},
+                                    trace);
+    return tessera::drawTraceable(call, fb, lit::VS{&s}, lit::FS<false>{&s.material, light_},
+                                  trace);
   }
 
   bool hasBackground() const override { return bool(frame_.environment); }
-  DrawStats drawBackground(const Framebuffer& fb) const override {
-    return drawEnvironmentBackground(fb, frame_, image_.radiance);
+  DrawStats renderBackground(const Framebuffer& fb, PixelTrace* trace) const override {
+    return drawEnvironmentBackground(fb, frame_, image_.radiance, trace);
   }
 
  private:

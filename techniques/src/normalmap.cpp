@@ -13,7 +13,7 @@ extern const char normalmap_frag[];
 
 namespace {
 
-class NormalMapProgram final : public Program {
+class NormalMapProgram final : public TraceableProgram {
  public:
   NormalMapProgram(const ParameterValues& v, const FrameInputs& frame) {
     light_.toLight = worldDirection(frame, v.vec3("light"));
@@ -24,11 +24,12 @@ class NormalMapProgram final : public Program {
     light_.orthographic = frame.orthographic;
     light_.towardsViewer = worldDirection(frame, glm::vec3(0.0f, 0.0f, 1.0f));
   }
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
     const normalmap::VS vs{&s, light_};
     if (s.material.alphaMode == AlphaMode::mask)
-      return tessera::draw(call, fb, vs, normalmap::FS<true>{&s.material, light_});
-    return tessera::draw(call, fb, vs, normalmap::FS<false>{&s.material, light_});
+      return tessera::drawTraceable(call, fb, vs, normalmap::FS<true>{&s.material, light_}, trace);
+    return tessera::drawTraceable(call, fb, vs, normalmap::FS<false>{&s.material, light_}, trace);
   }
 
  private:

@@ -162,6 +162,17 @@ bool ParameterValues::given(const std::string& name) const {
 
 const std::vector<const Technique*>& registry() { return theRegistry().all; }
 
+DrawStats Program::drawTraced(const DrawCall& call, const Framebuffer& fb, const Surface& surface,
+                              PixelTrace& trace) const {
+  trace.untracedDraws.push_back(trace.drawIndex);
+  return draw(call, fb, surface);
+}
+
+DrawStats Program::drawBackgroundTraced(const Framebuffer& fb, PixelTrace& trace) const {
+  trace.untracedDraws.push_back(trace.drawIndex);
+  return drawBackground(fb);
+}
+
 const Technique* findTechnique(std::string_view name) {
   for (const Technique* t : registry())
     if (t->name == name) return t;

@@ -32,13 +32,13 @@ BackgroundVS backgroundFor(const FrameInputs& frame) {
 }
 
 DrawStats drawEnvironmentBackground(const Framebuffer& fb, const FrameInputs& frame,
-                                    const samplerCube& environment) {
+                                    const samplerCube& environment, PixelTrace* trace) {
   DrawCall call;
   call.state.convention = frame.convention;
   call.state.raster.cullMode = CullMode::none;
   call.state.depth = {true, false, CompareOp::lessOrEqual};
   call.vertexCount = 3;
-  return draw(call, fb, backgroundFor(frame), BackgroundFS{environment});
+  return drawTraceable(call, fb, backgroundFor(frame), BackgroundFS{environment}, trace);
 }
 
 }  // namespace tessera::techniques

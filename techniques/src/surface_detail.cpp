@@ -39,7 +39,7 @@ namespace {
 
 using namespace detail_map;
 
-class DetailProgram : public Program {
+class DetailProgram : public TraceableProgram {
  public:
   DetailProgram(const std::string& name, const ParameterValues& v, const FrameInputs& frame)
       : name_(name), frame_(frame) {
@@ -67,7 +67,8 @@ class DetailProgram : public Program {
   }
 
   template <class FS>
-  DrawStats drawWith(const DrawCall& call, const Framebuffer& fb, const Surface& s, FS fs) const {
+  DrawStats drawWith(const DrawCall& call, const Framebuffer& fb, const Surface& s, FS fs,
+                     PixelTrace* trace) const {
     const VertexInputs& v = s.vertices;
     if (v.normals.size() != v.positions.size() || v.texcoords[0].size() != v.positions.size())
       throw std::runtime_error(name_ +
@@ -90,7 +91,7 @@ class DetailProgram : public Program {
     u.ambient = ambient_;
     u.convention = frame_.convention;
     u.output = frame_.output;
-    return tessera::draw(call, fb, vs, fs);
+    return tessera::drawTraceable(call, fb, vs, fs, trace);
   }
 
  private:
@@ -128,10 +129,11 @@ class ParallaxProgram final : public DetailProgram {
  public:
   ParallaxProgram(const std::string& name, const ParameterValues& v, const FrameInputs& f)
       : DetailProgram(name, v, f), bias_(v.number("bias")) {}
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
     ParallaxFS<kKind> fs;
     fs.bias = bias_;
-    return drawWith(call, fb, s, fs);
+    return drawWith(call, fb, s, fs, trace);
   }
 
  private:
@@ -142,10 +144,11 @@ class PomProgram final : public DetailProgram {
  public:
   PomProgram(const std::string& name, const ParameterValues& v, const FrameInputs& f)
       : DetailProgram(name, v, f), steps_(v.integer("steps")) {}
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
     PomFS fs;
     fs.steps = steps_;
-    return drawWith(call, fb, s, fs);
+    return drawWith(call, fb, s, fs, trace);
   }
 
  private:
@@ -159,12 +162,13 @@ class ReliefProgram final : public DetailProgram {
         steps_(v.integer("steps")),
         refine_(v.integer("refine")),
         shadows_(v.boolean("shadows")) {}
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
     ReliefFS fs;
     fs.steps = steps_;
     fs.refine = refine_;
     fs.shadows = shadows_;
-    return drawWith(call, fb, s, fs);
+    return drawWith(call, fb, s, fs, trace);
   }
 
  private:
@@ -246,7 +250,8 @@ class ConeProgram final : public DetailProgram {
         steps_(v.integer("steps")),
         refine_(kRelaxed ? v.integer("refine") : 0),
         cones_(coneMapFor(name, kRelaxed, v, *f.images.at("height"), f)) {}
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
     ConeFS<kRelaxed> fs;
     fs.steps = steps_;
     fs.refine = refine_;
@@ -254,7 +259,7 @@ class ConeProgram final : public DetailProgram {
     nearest.magFilter = nearest.minFilter = Filter::nearest;
     nearest.mipmapMode = MipmapMode::none;
     fs.cones = {cones_.get(), nearest};
-    return drawWith(call, fb, s, fs);
+    return drawWith(call, fb, s, fs, trace);
   }
 
  private:
@@ -285,7 +290,8 @@ class SphereTraceProgram final : public DetailProgram {
         steps_(v.integer("steps")),
         refine_(v.integer("refine")),
         volume_(distanceVolumeFor(v, *f.images.at("height"), f)) {}
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
     SphereTraceFS fs;
     fs.steps = steps_;
     fs.refine = refine_;
@@ -294,7 +300,7 @@ class SphereTraceProgram final : public DetailProgram {
     trilinear.addressModeW = AddressMode::clampToEdge;
     fs.distance = {volume_.get(), trilinear};
     fs.size = glm::vec3(float(volume_->width()), float(volume_->height()), float(volume_->depth()));
-    return drawWith(call, fb, s, fs);
+    return drawWith(call, fb, s, fs, trace);
   }
 
  private:
@@ -331,12 +337,13 @@ class HorizonProgram final : public DetailProgram {
       : DetailProgram(name, v, f),
         softness_(v.number("softness")),
         maps_(horizonMapFor(name, v, *f.images.at("height"), f)) {}
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
     HorizonFS fs;
     fs.softness = softness_;
     fs.horizon0123 = {&(*maps_)[0], {}};
     fs.horizon4567 = {&(*maps_)[1], {}};
-    return drawWith(call, fb, s, fs);
+    return drawWith(call, fb, s, fs, trace);
   }
 
  private:
@@ -348,11 +355,12 @@ class DualDepthProgram final : public DetailProgram {
  public:
   DualDepthProgram(const std::string& name, const ParameterValues& v, const FrameInputs& f)
       : DetailProgram(name, v, f), steps_(v.integer("steps")), refine_(v.integer("refine")) {}
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
     DualDepthFS fs;
     fs.steps = steps_;
     fs.refine = refine_;
-    return drawWith(call, fb, s, fs);
+    return drawWith(call, fb, s, fs, trace);
   }
 
  private:
@@ -362,7 +370,8 @@ class DualDepthProgram final : public DetailProgram {
 class ReliefPrewarpProgram final : public DetailProgram {
  public:
   using DetailProgram::DetailProgram;
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
     const std::vector<uint32_t> indices = triangles(call);
     const VertexInputs& v = s.vertices;
     if (v.normals.size() != v.positions.size() || v.texcoords[0].size() != v.positions.size())
@@ -384,7 +393,7 @@ class ReliefPrewarpProgram final : public DetailProgram {
     fs.warped = {&warped, nearest};
     fs.uvOrigin = w.uvOrigin;
     fs.uvExtent = w.uvExtent();
-    return drawWith(call, fb, s, fs);
+    return drawWith(call, fb, s, fs, trace);
   }
 };
 

@@ -12,14 +12,16 @@ extern const char toon_frag[];
 
 namespace {
 
-class ToonProgram final : public Program {
+class ToonProgram final : public TraceableProgram {
  public:
   ToonProgram(const ParameterValues& v, const FrameInputs& frame)
       : light_(worldDirection(frame, v.vec3("light"))),
         ambient_(v.number("ambient")),
         bands_(float(v.integer("bands"))) {}
-  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const override {
-    return tessera::draw(call, fb, lit::VS{&s}, toon::FS{&s.material, light_, ambient_, bands_});
+  DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                   PixelTrace* trace) const override {
+    return tessera::drawTraceable(call, fb, lit::VS{&s},
+                                  toon::FS{&s.material, light_, ambient_, bands_}, trace);
   }
 
  private:

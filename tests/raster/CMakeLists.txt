@@ -3,6 +3,7 @@ tessera_test(test_raster
   test_coverage.cpp
   test_output_merger.cpp
   test_determinism.cpp
+  test_trace.cpp
   test_state.cpp
   test_threading.cpp
   test_render_to_texture.cpp

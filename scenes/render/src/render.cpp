@@ -256,6 +256,7 @@ struct DrawData {
   std::vector<uint32_t> weld;
   bool displaced = false;
   techniques::SurfaceDerivatives derivatives;
+  std::string label;  // for the pixel history: mesh, primitive, node, material
 };
 
 techniques::VertexInputs vertexInputs(const Primitive& p) {
@@ -588,6 +589,14 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     const Material* mat =
         prim.material >= 0 ? &scene.materials[size_t(prim.material)] : &defaultMaterial;
     DrawData d;
+    {
+      const Mesh& mesh = scene.meshes[size_t(item.mesh)];
+      const std::string meshName = mesh.name.empty() ? std::to_string(item.mesh) : mesh.name;
+      d.label = "mesh \"" + meshName + "\" primitive " + std::to_string(item.primitive);
+      const std::string& nodeName = scene.nodes[size_t(item.node)].name;
+      if (!nodeName.empty()) d.label += ", node \"" + nodeName + "\"";
+      if (prim.material >= 0 && !mat->name.empty()) d.label += ", material \"" + mat->name + "\"";
+    }
     techniques::Surface& sf = d.surface;
     techniques::Material& mt = sf.material;
     sf.mvp = viewProj * item.world;
@@ -700,8 +709,20 @@ const SceneRenderer::TessellationTotals& SceneRenderer::lastTessellation() const
   return impl_->tessTotals;
 }
 
-DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
-                                const Progress& progress) const {
+std::vector<std::string> SceneRenderer::drawLabels() const {
+  const Impl& m = *impl_;
+  std::vector<std::string> r;
+  for (size_t k = 0; k < m.order.size(); ++k) {
+    if (m.program && m.program->hasBackground() && k == m.opaqueDraws) r.push_back("background");
+    r.push_back(m.draws[m.order[k]].label);
+  }
+  if (m.program && m.program->hasBackground() && m.opaqueDraws == m.order.size())
+    r.push_back("background");
+  return r;
+}
+
+DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth, const Progress& progress,
+                                PixelTrace* trace) const {
   const Impl& m = *impl_;
   const View view = m.settings.view;
   color.clear(clearColor());
@@ -711,8 +732,15 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
   size_t done = 0;
   const bool background = m.program && m.program->hasBackground();
   const size_t steps = m.order.size() + (background ? 1 : 0);
+  uint32_t drawIndex = 0;  // the trace's: draws and the background in the order they are made
   auto drawBackground = [&] {
-    total += m.program->drawBackground(fb);
+    if (trace) {
+      trace->drawIndex = drawIndex;
+      total += m.program->drawBackgroundTraced(fb, *trace);
+    } else {
+      total += m.program->drawBackground(fb);
+    }
+    ++drawIndex;
     if (progress) progress(++done, steps);
   };
   const bool tessellated = m.settings.subdivision.mode != Subdivision::Mode::off;
@@ -758,36 +786,43 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth,
       wires.push_back(std::move(w));
     }
     DrawStats s;
+    if (trace) trace->drawIndex = drawIndex;
+    ++drawIndex;
+    // Every draw goes through drawTraceable or the program's drawTraced when tracing: the same
+    // functors and pipeline as the untraced frame.
+    auto program = [&] {
+      return trace ? m.program->drawTraced(call, fb, d.surface, *trace)
+                   : m.program->draw(call, fb, d.surface);
+    };
     switch (view) {
       case View::basecolor:
         if (d.surface.vertices.colors.empty()) {
-          s = draw(call, fb, BaseUvVS{&d}, BaseColorNoVertexColorFS{&d});
+          s = drawTraceable(call, fb, BaseUvVS{&d}, BaseColorNoVertexColorFS{&d}, trace);
         } else {
-          s = draw(call, fb, BaseVS{&d}, BaseColorFS{&d});
+          s = drawTraceable(call, fb, BaseVS{&d}, BaseColorFS{&d}, trace);
         }
         break;
       case View::lod:
-        s = draw(call, fb, BaseVS{&d}, LodFS{&d, &m.lodFallback});
+        s = drawTraceable(call, fb, BaseVS{&d}, LodFS{&d, &m.lodFallback}, trace);
         break;
       case View::uv:
-        s = m.program ? m.program->draw(call, fb, d.surface) : draw(call, fb, UvVS{&d}, UvFS{});
+        s = m.program ? program() : drawTraceable(call, fb, UvVS{&d}, UvFS{}, trace);
         break;
       case View::normal:
       case View::wireframe:
-        s = draw(call, fb, NormalVS{&d}, NormalFS{});
+        s = drawTraceable(call, fb, NormalVS{&d}, NormalFS{}, trace);
         break;
       case View::depth:
-        s = m.program ? m.program->draw(call, fb, d.surface)
-                      : draw(call, fb, PositionVS{&d}, DepthFS{});
+        s = m.program ? program() : drawTraceable(call, fb, PositionVS{&d}, DepthFS{}, trace);
         break;
       case View::primitive:
-        s = draw(call, fb, PositionVS{&d}, PrimitiveFS{});
+        s = drawTraceable(call, fb, PositionVS{&d}, PrimitiveFS{}, trace);
         break;
       case View::overdraw:
-        s = draw(call, fb, PositionVS{&d}, CountFS{});
+        s = drawTraceable(call, fb, PositionVS{&d}, CountFS{}, trace);
         break;
       case View::shaded:
-        s = m.program->draw(call, fb, d.surface);
+        s = program();
         break;
     }
     total += s;

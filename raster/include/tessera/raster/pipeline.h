@@ -78,6 +78,8 @@ struct DrawPlan {
   ShadeState shade;
   TileGrid grid;
   PixelRect bounds;
+  PixelRect viewportBounds;  // bounds without the scissor
+  bool scissored = false;
   TargetView target;
 };
 
@@ -111,6 +113,13 @@ class ScratchLease {
 /// Primitive assembly, setup and binning of all triangles, in parallel chunks
 /// (scratch.chunks[0 .. scratch.chunkCount)).
 void assembleAndBin(const DrawPlan& plan, DrawScratch& scratch);
+
+/// Records in `out` the triangles whose footprint (unclipped, uncull, unscissored) holds window
+/// pixel (x, y) but which the pipeline gave no fragment there, and why (trace.h). The same
+/// clipping, viewport transform and setup functions as assembleAndBin, with the one rule lifted.
+void traceMissedPrimitives(const DrawPlan& plan, const DrawScratch& scratch, int32_t x, int32_t y,
+                           uint32_t drawIndex, std::vector<PrimitiveRecord>& out,
+                           uint32_t& sequence);
 
 /// Converts output-image coordinates to window coordinates of the draw's convention.
 inline void outputToWindow(const TargetView& tv, int32_t x, int32_t y, int32_t& wx, int32_t& wy) {
@@ -341,6 +350,12 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
     scratch.referenced.assign(vertices.position.size(), 1);
   }
   detail::assembleAndBin(plan, scratch);
+  if constexpr (Trace::enabled) {
+    int32_t wx, wy;
+    detail::outputToWindow(plan.target, trace->x, trace->y, wx, wy);
+    detail::traceMissedPrimitives(plan, scratch, wx, wy, trace->drawIndex, trace->missed,
+                                  trace->nextSequence);
+  }
   DrawStats stats;
   if (simdEnabled()) {
     stats = detail::runTiles<simd::qfloat, VS>(plan, scratch, fs, trace);
@@ -354,6 +369,15 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
     stats.setupTriangles += scratch.chunks[c].triangles.size();
   }
   return stats;
+}
+
+/// draw() recording into `trace` when one is given, else the untraced draw: for renderers that
+/// trace on request (both are instantiated).
+template <class VS, class FS, class Tess = NoTessellation>
+DrawStats drawTraceable(const DrawCall& call, const Framebuffer& fb, const VS& vs, const FS& fs,
+                        PixelTrace* trace, const Tess& tess = {}) {
+  if (trace) return draw(call, fb, vs, fs, tess, trace);
+  return draw(call, fb, vs, fs, tess);
 }
 
 /// Draws with a pixel trace: the same code path as draw(), recording into `trace`.

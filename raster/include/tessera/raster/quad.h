@@ -23,6 +23,8 @@
 #include "tessera/raster/state.h"
 #include "tessera/raster/target.h"
 #include "tessera/raster/trace.h"
+#include "tessera/shading/derivatives.h"
+#include "tessera/shading/lookup_trace.h"
 
 namespace tessera {
 
@@ -196,7 +198,20 @@ class QuadShader {
     } else {
       frag.gl_HelperInvocation = !B::fromBits(mask);
     }
-    fs_(in, frag);
+    // The traced pixel's lane records its texture lookups while the functor runs (lookup_trace.h).
+    [[maybe_unused]] LookupTrace lookups;
+    [[maybe_unused]] const int tracedLane = Trace::enabled ? traceLane(qx, qy) : -1;
+    if constexpr (Trace::enabled) {
+      if (tracedLane >= 0) {
+        lookups.lane = tracedLane;
+        const LookupTraceScope scope(&lookups);
+        fs_(in, frag);
+      } else {
+        fs_(in, frag);
+      }
+    } else {
+      fs_(in, frag);
+    }
 
     stats.quads += 1;
     stats.fragments += popcount4(mask);
@@ -223,15 +238,28 @@ class QuadShader {
           storeDepth(rows, qx, fragDepth, stored, depthPass, full);
       }
     }
+    [[maybe_unused]] FragmentRecord* record = nullptr;
     if constexpr (Trace::enabled) {
-      if constexpr (kDepthResolved) {
-        traceResolvedShading(qx, qy, mask, values, frag.color);
-      } else {
-        traceShaded(t, qx, qy, covered, mask, killed, depthPass, fragDepth, stored, values,
-                    frag.color);
+      if (tracedLane >= 0) {
+        if (!((mask >> tracedLane) & 1u)) {
+          traceHelper(t, qx, qy, covered, tracedLane, values, frag.color, lookups);
+        } else if constexpr (kDepthResolved) {
+          record = traceResolvedShading(tracedLane, values, frag.color);
+        } else {
+          record = traceShaded(t, qx, qy, covered, tracedLane, killed, depthPass, fragDepth, stored,
+                               values, frag.color);
+        }
+        if (record) {
+          record->lookups = std::move(lookups.lookups);
+          record->blended = record->written && st_.blend.enable;
+          if (record->written) record->colorBefore = tracedPixel(rows, qx, tracedLane);
+        }
       }
     }
     if (tv_.color && depthPass) storeColor(rows, qx, frag.color, depthPass, full);
+    if constexpr (Trace::enabled) {
+      if (record && record->written) record->colorAfter = tracedPixel(rows, qx, tracedLane);
+    }
     stats.written += popcount4(depthPass);
   }
 
@@ -346,13 +374,30 @@ class QuadShader {
     r.depthTested = true;
     r.earlyDepth = true;
     r.depthPassed = false;
-    trace_->fragments.push_back(std::move(r));
+    push(std::move(r));
   }
-  void traceShaded(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered, unsigned mask,
-                   unsigned killed, unsigned depthPass, T depth, T stored, const T* values,
-                   const glm::vec<4, T>& color) {
-    int lane = traceLane(qx, qy);
-    if (lane < 0 || !((mask >> lane) & 1u)) return;
+  // The varyings of the lane and their fine derivatives.
+  void traceInputs(FragmentRecord& r, int lane, const T* values) const {
+    for (uint32_t k = 0; k < kStride; ++k) {
+      r.varyings.push_back(values[k][lane]);
+      r.ddx.push_back(dFdxFine(values[k])[lane]);
+      r.ddy.push_back(dFdyFine(values[k])[lane]);
+    }
+  }
+  static glm::vec4 laneColor(const glm::vec<4, T>& c, int lane) {
+    return glm::vec4(c.x[lane], c.y[lane], c.z[lane], c.w[lane]);
+  }
+  glm::vec4 tracedPixel(const QuadRows& rows, int32_t qx, int lane) const {
+    return decodePixel(tv_.format, colorLane(rows, qx, lane));
+  }
+  FragmentRecord* push(FragmentRecord&& r) {
+    r.sequence = trace_->nextSequence++;
+    trace_->fragments.push_back(std::move(r));
+    return &trace_->fragments.back();
+  }
+  FragmentRecord* traceShaded(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered,
+                              int lane, unsigned killed, unsigned depthPass, T depth, T stored,
+                              const T* values, const glm::vec<4, T>& color) {
     FragmentRecord r = baseRecord(t, qx, qy, lane, covered);
     const bool depthTest = st_.depth.testEnable && tv_.depth;
     r.depth = depth[lane];
@@ -363,9 +408,21 @@ class QuadShader {
     r.discarded = (killed >> lane) & 1u;
     r.depthPassed = r.discarded ? false : ((depthPass >> lane) & 1u) != 0;
     r.written = ((depthPass >> lane) & 1u) && tv_.color;
-    for (uint32_t k = 0; k < kStride; ++k) r.varyings.push_back(values[k][lane]);
-    r.color = glm::vec4(color.x[lane], color.y[lane], color.z[lane], color.w[lane]);
-    trace_->fragments.push_back(std::move(r));
+    traceInputs(r, lane, values);
+    r.color = laneColor(color, lane);
+    return push(std::move(r));
+  }
+  void traceHelper(const TriangleSetup& t, int32_t qx, int32_t qy, unsigned covered, int lane,
+                   const T* values, const glm::vec<4, T>& color, LookupTrace& lookups) {
+    FragmentRecord r = baseRecord(t, qx, qy, lane, covered);
+    r.helper = true;
+    r.shaded = true;
+    r.depthPassed = false;
+    traceInputs(r, lane, values);
+    r.color = laneColor(color, lane);
+    r.lookups = std::move(lookups.lookups);
+    r.sequence = trace_->nextSequence++;
+    trace_->helpers.push_back(std::move(r));
   }
   // Pass 1 records every covered fragment of the pixel with its depth test; pass 2 completes the
   // record of the one that won (the others were never shaded: their surface was hidden).
@@ -386,20 +443,19 @@ class QuadShader {
       r.pendingWinner = true;
     }
     (void)k;
-    trace_->fragments.push_back(std::move(r));
+    push(std::move(r));
   }
-  void traceResolvedShading(int32_t qx, int32_t qy, unsigned mask, const T* values,
-                            const glm::vec<4, T>& color) {
-    int lane = traceLane(qx, qy);
-    if (lane < 0 || !((mask >> lane) & 1u)) return;
+  FragmentRecord* traceResolvedShading(int lane, const T* values, const glm::vec<4, T>& color) {
     for (FragmentRecord& r : trace_->fragments) {
       if (!r.pendingWinner || r.drawIndex != trace_->drawIndex) continue;
       r.pendingWinner = false;
       r.shaded = true;
       r.written = tv_.color != nullptr;
-      for (uint32_t k = 0; k < kStride; ++k) r.varyings.push_back(values[k][lane]);
-      r.color = glm::vec4(color.x[lane], color.y[lane], color.z[lane], color.w[lane]);
+      traceInputs(r, lane, values);
+      r.color = laneColor(color, lane);
+      return &r;
     }
+    return nullptr;
   }
   FragmentRecord baseRecord(const TriangleSetup& t, int32_t qx, int32_t qy, int lane,
                             unsigned covered) const {

@@ -29,6 +29,7 @@
 #include "tessera/shading/derivatives.h"
 #include "tessera/shading/glsl.h"
 #include "tessera/shading/lanes.h"
+#include "tessera/shading/lookup_trace.h"
 #include "tessera/shading/sampler.h"
 #include "tessera/shading/texture.h"
 
@@ -98,6 +99,9 @@ float lambdaBase3D(const Sampler& s, glm::vec3 dPdx, glm::vec3 dPdy, glm::vec3 s
 /// is added to the integer texel coordinates (textureOffset and friends).
 glm::vec4 sample3DLane(const Texture3D& tex, const Sampler3D& s, glm::vec3 str, float lambda,
                        glm::ivec3 offset = glm::ivec3(0));
+/// sample3DLane, recording the lookup in `trace` (lookup_trace.h).
+glm::vec4 sample3DLaneTraced(const Texture3D& tex, const Sampler3D& s, glm::vec3 str, float lambda,
+                             glm::ivec3 offset, LookupTrace& trace);
 
 template <class T>
 inline glm::vec3 lane3(const glm::vec<3, T>& v, int lane) {
@@ -125,8 +129,12 @@ template <class T>
 inline glm::vec<4, T> sample3D(const Texture3D& tex, const Sampler3D& s, const glm::vec<3, T>& p,
                                T lambda, glm::ivec3 offset = glm::ivec3(0)) {
   alignas(16) float c[4][4];
+  LookupTrace* const trace = activeLookupTrace();
   for (int lane = 0; lane < 4; ++lane) {
-    const glm::vec4 r = sample3DLane(tex, s, lane3(p, lane), lambda[lane], offset);
+    const glm::vec4 r =
+        trace && lane == trace->lane
+            ? sample3DLaneTraced(tex, s, lane3(p, lane), lambda[lane], offset, *trace)
+            : sample3DLane(tex, s, lane3(p, lane), lambda[lane], offset);
     for (int ch = 0; ch < 4; ++ch) c[ch][lane] = r[ch];
   }
   return glm::vec<4, T>(T::load(c[0]), T::load(c[1]), T::load(c[2]), T::load(c[3]));

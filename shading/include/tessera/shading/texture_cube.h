@@ -46,6 +46,7 @@
 #include "tessera/shading/derivatives.h"
 #include "tessera/shading/glsl.h"
 #include "tessera/shading/lanes.h"
+#include "tessera/shading/lookup_trace.h"
 #include "tessera/shading/sampler.h"
 #include "tessera/shading/texture.h"
 
@@ -147,6 +148,9 @@ namespace detail {
 float cubeLambdaBase(const Sampler& s, int32_t size, glm::vec3 dir, glm::vec3 dPdx, glm::vec3 dPdy);
 /// Filters one lookup (lambda has the bias and clamps applied).
 glm::vec4 sampleCubeLane(const TextureCube& tex, const CubeSampler& s, glm::vec3 dir, float lambda);
+/// sampleCubeLane, recording the lookup in `trace` (lookup_trace.h).
+glm::vec4 sampleCubeLaneTraced(const TextureCube& tex, const CubeSampler& s, glm::vec3 dir,
+                               float lambda, LookupTrace& trace);
 
 template <class T>
 inline glm::vec3 laneOf(const glm::vec<3, T>& v, int lane) {
@@ -180,8 +184,11 @@ template <class T>
 inline glm::vec<4, T> sampleCube(const TextureCube& tex, const CubeSampler& s,
                                  const glm::vec<3, T>& dir, T lambda) {
   alignas(16) float c[4][4];
+  LookupTrace* const trace = activeLookupTrace();
   for (int lane = 0; lane < 4; ++lane) {
-    const glm::vec4 r = sampleCubeLane(tex, s, laneOf(dir, lane), lambda[lane]);
+    const glm::vec4 r = trace && lane == trace->lane
+                            ? sampleCubeLaneTraced(tex, s, laneOf(dir, lane), lambda[lane], *trace)
+                            : sampleCubeLane(tex, s, laneOf(dir, lane), lambda[lane]);
     for (int ch = 0; ch < 4; ++ch) c[ch][lane] = r[ch];
   }
   return glm::vec<4, T>(T::load(c[0]), T::load(c[1]), T::load(c[2]), T::load(c[3]));

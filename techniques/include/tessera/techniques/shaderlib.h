@@ -88,8 +88,9 @@ BackgroundVS backgroundFor(const FrameInputs& frame);
 /// `vec3 dirs[3]` and `samplerCube environment`).
 struct GlslSource;
 GlslSource backgroundGlsl();
-/// Draws the environment behind what the framebuffer holds (see above).
+/// Draws the environment behind what the framebuffer holds (see above); `trace`, when given,
+/// records the pixel's history (raster/trace.h).
 DrawStats drawEnvironmentBackground(const Framebuffer& fb, const FrameInputs& frame,
-                                    const samplerCube& environment);
+                                    const samplerCube& environment, PixelTrace* trace = nullptr);
 
 }  // namespace tessera::techniques

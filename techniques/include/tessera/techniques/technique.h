@@ -90,11 +90,44 @@ class Program {
   /// are the caller's).
   virtual DrawStats draw(const DrawCall& call, const Framebuffer& fb,
                          const Surface& surface) const = 0;
+  /// draw(), recording the history of one pixel (raster/trace.h) through the same functors and
+  /// pipeline. The default draws untraced and lists the draw in trace.untracedDraws, so that the
+  /// history says what it lacks; TraceableProgram implements both with one function.
+  virtual DrawStats drawTraced(const DrawCall& call, const Framebuffer& fb, const Surface& surface,
+                               PixelTrace& trace) const;
   /// What the technique draws behind the geometry (an environment, say), called once after the
   /// opaque draws and before the blended ones, where the depth buffer holds the far plane wherever
   /// nothing was drawn. false: it draws none.
   virtual bool hasBackground() const { return false; }
   virtual DrawStats drawBackground(const Framebuffer& /*fb*/) const { return {}; }
+  virtual DrawStats drawBackgroundTraced(const Framebuffer& fb, PixelTrace& trace) const;
+};
+
+/// A Program whose draws are traced by the same code that renders them: implement render() (and
+/// renderBackground()) once, with drawTraceable() (raster/pipeline.h) passing `trace` on; a null
+/// trace is the ordinary draw.
+class TraceableProgram : public Program {
+ public:
+  DrawStats draw(const DrawCall& call, const Framebuffer& fb, const Surface& s) const final {
+    return render(call, fb, s, nullptr);
+  }
+  DrawStats drawTraced(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                       PixelTrace& trace) const final {
+    return render(call, fb, s, &trace);
+  }
+  DrawStats drawBackground(const Framebuffer& fb) const final {
+    return renderBackground(fb, nullptr);
+  }
+  DrawStats drawBackgroundTraced(const Framebuffer& fb, PixelTrace& trace) const final {
+    return renderBackground(fb, &trace);
+  }
+
+ protected:
+  virtual DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
+                           PixelTrace* trace) const = 0;
+  virtual DrawStats renderBackground(const Framebuffer& /*fb*/, PixelTrace* /*trace*/) const {
+    return {};
+  }
 };
 
 /// GLSL source text of a technique's counterpart (GLSL 3.30 core, `#include` lines resolved). The

@@ -156,8 +156,14 @@ class SceneRenderer {
   };
   const TessellationTotals& lastTessellation() const;
 
-  /// Renders one frame into targets of the settings' size: clear, then every draw.
-  DrawStats render(ColorTarget& color, DepthTarget& depth, const Progress& progress = {}) const;
+  /// Renders one frame into targets of the settings' size: clear, then every draw. `trace`, when
+  /// given, records the history of one pixel (raster/trace.h) with the same functors and pipeline;
+  /// its drawIndex numbers the draws as drawLabels() lists them.
+  DrawStats render(ColorTarget& color, DepthTarget& depth, const Progress& progress = {},
+                   PixelTrace* trace = nullptr) const;
+  /// What each draw of render() is, in its order ("mesh \"Helmet\" primitive 0, ...", and
+  /// "background" where the technique draws one): the pixel history's names for its draws.
+  std::vector<std::string> drawLabels() const;
 
  private:
   struct Impl;
