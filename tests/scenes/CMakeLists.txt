@@ -30,3 +30,8 @@ add_dependencies(test_cli tessera_cli)
 # directions.
 tessera_test(test_environment test_environment.cpp)
 target_link_libraries(test_environment PRIVATE tessera_render)
+
+# The pixel history of scene renders: traced frames write the same bytes for every view and kind of
+# technique; the text and JSON forms.
+tessera_test(test_pixel_history test_pixel_history.cpp)
+target_link_libraries(test_pixel_history PRIVATE tessera_render nlohmann_json::nlohmann_json)

@@ -752,3 +752,45 @@ TEST(cli, BakedMapsFeedTheirTechniques) {
   EXPECT_CONTAINS(runs.back().err, "64x64");
   EXPECT_FALSE(fs::exists(dir / "bad.png"));
 }
+
+TEST(cli, PixelPrintsTheHistoryAndWritesTheSameImage) {
+  // --pixel writes the image an untraced render writes (the same bytes in the PNG), prints the
+  // history on stdout (text, or JSON with --json), and refuses pixels outside the image.
+  TempDir dir;
+  const std::string plain = (dir / "plain.png"), traced = (dir / "traced.png"),
+                    json1 = (dir / "json.png");
+  const std::vector<std::string> common = {"render", kBox, "--size", "96x72", "--quiet"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = common;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  const std::vector<Result> r =
+      runAll({with({"-o", plain}), with({"-o", traced, "--pixel", "48,36"}),
+              with({"-o", json1, "--pixel", "48,36", "--json"})});
+  ASSERT_EQ(r[0].status, 0) << r[0].err;
+  ASSERT_EQ(r[1].status, 0) << r[1].err;
+  ASSERT_EQ(r[2].status, 0) << r[2].err;
+  EXPECT_TRUE(r[0].out.empty());
+  EXPECT_EQ(readText(plain), readText(traced));
+  EXPECT_EQ(readText(plain), readText(json1));
+  EXPECT_NE(r[1].out.find("pixel (48, 36) of 96x72"), std::string::npos) << r[1].out;
+  EXPECT_NE(r[1].out.find("written: primitive"), std::string::npos) << r[1].out;
+  const json j = json::parse(r[2].out);
+  EXPECT_EQ(j["pixel"], json({48, 36}));
+  EXPECT_EQ(j["shading"], "technique lit");
+  bool written = false;
+  for (const json& e : j["history"]) written = written || e["outcome"] == "written";
+  EXPECT_TRUE(written);
+
+  for (const std::vector<std::string>& bad :
+       {with({"--pixel", "96,0", "-o", (dir / "x.png")}),
+        with({"--pixel", "1.5,2", "-o", (dir / "x.png")}),
+        with({"--pixel", "3", "-o", (dir / "x.png")}), with({"--json", "-o", (dir / "x.png")}),
+        with({"--pixel", "1,1", "--repeat", "2", "-o", (dir / "x.png")})}) {
+    const Result b = runTessera(bad);
+    EXPECT_EQ(b.status, 2) << bad[5] << " " << b.err;
+    EXPECT_NE(b.err.find("--"), std::string::npos) << b.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
