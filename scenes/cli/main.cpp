@@ -41,6 +41,11 @@
 #include "tessera/shading/texture.h"
 #include "tessera/techniques/bake.h"
 #include "tessera/techniques/technique.h"
+#if TESSERA_HAVE_GLREF
+#include "tessera/glref/compare_scene.h"
+#include "tessera/imagecompare/heat_map.h"
+#include "tessera/imagecompare/report.h"
+#endif
 
 using namespace tessera;
 namespace fs = std::filesystem;
@@ -57,12 +62,19 @@ struct SceneFileError : std::runtime_error {
 };
 
 const char* kUsage = R"(usage: tessera render SCENE [options]
+       tessera compare SCENE [options] [--tol N] [--min-match F] [--gl-device N] [-o DIFF.png]
        tessera defaults [--out DIR] [--scenes DIR] [--threads N] [--quiet]
        tessera techniques [NAME] [--glsl]
        tessera bake normal|horizon|cone|relaxed-cone|distance HEIGHT -o OUT [options]
 
 SCENE is a .gltf or .glb file, or a scene file (.json) that names a glTF file and any of the
 options below (see docs/scenes.md); options on the command line override the scene file's.
+`compare` renders SCENE with tessera and with OpenGL (Mesa llvmpipe through EGL; --gl-device N
+an EGL device instead) in the GL convention, with the same geometry, camera and texels, and
+reports how many pixels are identical and within --tol (1/255 steps for 8-bit views, absolute
+for float ones), the largest difference and the worst pixels ((0, 0) top-left); -o writes a
+heat map, --save-tessera and --save-gl the two frames, --json the report as JSON. Exit 0 when
+at least --min-match (0..1, default 1) of the pixels lie within --tol (default 0), else 3.
 `defaults` renders every scene file of the built-in default set into DIR (default: out).
 `techniques` lists the shading techniques with their parameters (one, with NAME); --glsl prints
 NAME's GLSL counterpart (vertex and fragment shader) instead.
@@ -596,15 +608,17 @@ ColorTarget outputImage(const ColorTarget& target, const Options& o) {
 
 void writeOutput(const ColorTarget& image, const std::string& path) { writeImage(image, path); }
 
-/// Renders and writes the image.
-void run(const Options& o) {
-  const bool showProgress = !o.quiet && isatty(2);
-  if (o.threads) setThreadCount(o.threads);
-  if (o.scalar) setSimdEnabled(false);
-  const scene::Scene sc = scene::loadGltf(o.scene);
+/// The glTF file of `o`, loaded (its warnings on stderr unless --quiet).
+scene::Scene loadScene(const Options& o) {
+  scene::Scene sc = scene::loadGltf(o.scene);
   if (!o.quiet)
     for (const std::string& w : sc.warnings)
       std::fprintf(stderr, "tessera: warning: %s\n", w.c_str());
+  return sc;
+}
+
+/// The settings a render of `o` uses: its displacement map and environment read.
+scene::RenderSettings loadSettings(const Options& o) {
   scene::RenderSettings settings = o.settings;
   if (!o.displace.empty()) {
     if (!settings.displacement) settings.displacement.emplace();
@@ -618,6 +632,30 @@ void run(const Options& o) {
   if (!o.env.empty() && settings.view == scene::View::shaded)
     settings.environment =
         std::make_shared<const scene::Environment>(scene::loadEnvironment(o.env, settings.linear));
+  return settings;
+}
+
+/// The technique's grey images (read by the renderer) get the same note as --displace's.
+void noteColourImages(const Options& o) {
+  if (o.quiet || o.settings.view != scene::View::shaded) return;
+  if (const techniques::Technique* t = techniques::findTechnique(o.settings.technique))
+    for (const techniques::Parameter& p : t->parameters) {
+      auto it = o.settings.params.find(p.name);
+      if (!p.firstChannel || it == o.settings.params.end()) continue;
+      try {
+        noteIfNotGrey(Texture2D::load(it->second, false, false), it->second);
+      } catch (const std::exception&) {  // the renderer has read it: it cannot fail here
+      }
+    }
+}
+
+/// Renders and writes the image.
+void run(const Options& o) {
+  const bool showProgress = !o.quiet && isatty(2);
+  if (o.threads) setThreadCount(o.threads);
+  if (o.scalar) setSimdEnabled(false);
+  const scene::Scene sc = loadScene(o);
+  scene::RenderSettings settings = loadSettings(o);
   // A technique's bakes (a cone map, say) while the renderer is made: a bar per bake, shown
   // when it takes longer than half a second.
   std::unique_ptr<ProgressBar> bakeBar;
@@ -631,16 +669,7 @@ void run(const Options& o) {
   };
   const scene::SceneRenderer renderer(sc, settings);
   bakeBar.reset();
-  // The technique's grey images (read by the renderer) get the same note as --displace's.
-  if (const techniques::Technique* t = techniques::findTechnique(settings.technique); t && !o.quiet)
-    for (const techniques::Parameter& p : t->parameters) {
-      auto it = settings.params.find(p.name);
-      if (!p.firstChannel || it == settings.params.end()) continue;
-      try {
-        noteIfNotGrey(Texture2D::load(it->second, false, false), it->second);
-      } catch (const std::exception&) {  // the renderer has read it: it cannot fail here
-      }
-    }
+  noteColourImages(o);
   ColorTarget color(o.settings.width, o.settings.height, renderer.targetFormat());
   DepthTarget depth(o.settings.width, o.settings.height);
 
@@ -806,6 +835,127 @@ int runDefaults(const std::vector<std::string>& args, const char* argv0) {
     std::printf("done: %zu images in %s (%.1f s)\n", files.size(),
                 fs::absolute(outDir).string().c_str(), all);
   return 0;
+}
+
+/// `tessera compare SCENE [render options] [compare options]`.
+int runCompare(const std::vector<std::string>& args) {
+#if TESSERA_HAVE_GLREF
+  std::vector<std::string> renderArgs;
+  double tol = 0.0, minMatch = 1.0;
+  int device = -1;
+  size_t worst = 10;
+  bool json = false, conventionGiven = false;
+  std::string diffOut, tesseraOut, glOut;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--tol") {
+      tol = parseFloat(a, value());
+      if (!(tol >= 0.0)) throw UsageError("--tol must be 0 or more");
+    } else if (a == "--min-match") {
+      minMatch = parseFloat(a, value());
+      if (!(minMatch >= 0.0 && minMatch <= 1.0))
+        throw UsageError("--min-match is a fraction of the pixels, 0..1");
+    } else if (a == "--gl-device") {
+      device = parseInt(a, value(), 0, 1024);
+    } else if (a == "--worst") {
+      worst = size_t(parseInt(a, value(), 0, 1000));
+    } else if (a == "--json") {
+      json = true;
+    } else if (a == "-o" || a == "--out") {
+      diffOut = value();
+    } else if (a == "--save-tessera") {
+      tesseraOut = value();
+    } else if (a == "--save-gl") {
+      glOut = value();
+    } else if (a == "--pixel" || a == "--repeat") {
+      throw UsageError(a + " is an option of tessera render, not of compare");
+    } else {
+      if (a == "--convention") conventionGiven = true;
+      renderArgs.push_back(a);
+    }
+  }
+  for (const std::string* p : {&diffOut, &tesseraOut, &glOut}) {
+    if (p->empty()) continue;
+    const std::string ext = lowerExtension(*p);
+    if (ext != ".png" && ext != ".exr" && ext != ".hdr")
+      throw UsageError(*p + ": unsupported extension '" + ext + "' (use .png, .exr or .hdr)");
+    const fs::path parent = fs::path(*p).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent))
+      throw std::runtime_error(*p + ": cannot write: the folder " + parent.string() +
+                               " does not exist");
+  }
+  if (!conventionGiven) {
+    renderArgs.push_back("--convention");
+    renderArgs.push_back("gl");
+  }
+  if (!tesseraOut.empty()) {
+    renderArgs.push_back("-o");
+    renderArgs.push_back(tesseraOut);
+  }
+  Options o = parseRender(renderArgs);
+  if (o.help) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (o.settings.convention != Convention::gl)
+    throw UsageError(
+        "--convention vulkan: compare renders in the GL convention (OpenGL's window origin, fill "
+        "rule and depth range), so that coverage can match pixel for pixel");
+  if (o.threads) setThreadCount(o.threads);
+  if (o.scalar) setSimdEnabled(false);
+  const scene::Scene sc = loadScene(o);
+  const scene::RenderSettings settings = loadSettings(o);
+  noteColourImages(o);
+  Threshold threshold = Threshold::tolerance(tol).withMinMatch(minMatch);
+  glref::SceneComparison c;
+  try {
+    c = glref::compareScene(sc, settings, device, threshold, worst);
+  } catch (const glref::NotComparable& e) {
+    throw UsageError(e.what());
+  }
+  // The files first: a report that names them says they exist.
+  if (!diffOut.empty()) saveImage(heatMap(c.tessera, c.gl, threshold), diffOut);
+  if (!tesseraOut.empty()) writeOutput(outputImage(c.target, o), tesseraOut);
+  if (!glOut.empty()) {
+    if (c.gl.eightBit || lowerExtension(glOut) != ".png") {
+      saveImage(c.gl, glOut);
+    } else {
+      // A float frame as PNG: as tessera writes its own (sRGB-encoded, after exposure).
+      ColorTarget t(c.gl.width, c.gl.height, Format::rgba32Float);
+      std::memcpy(t.data(), c.gl.pixels.data(), t.sizeBytes());
+      writeOutput(outputImage(t, o), glOut);
+    }
+  }
+  const std::string what = o.settings.view == scene::View::shaded
+                               ? "technique " + o.settings.technique
+                               : "view " + std::string(scene::viewName(o.settings.view));
+  if (json) {
+    nlohmann::ordered_json j;
+    j["scene"] = o.input;
+    j["shading"] = what;
+    j["size"] = {o.settings.width, o.settings.height};
+    j["reference"] = c.reference;
+    j["report"] = nlohmann::ordered_json::parse(jsonReport(c.result));
+    if (!diffOut.empty()) j["heat_map"] = diffOut;
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("tessera compare %s: %s, %dx%d, GL convention\n", o.input.c_str(), what.c_str(),
+                o.settings.width, o.settings.height);
+    std::printf("reference: %s\n", c.reference.c_str());
+    std::fputs(summary(c.result).c_str(), stdout);
+    if (!diffOut.empty()) std::printf("heat map: %s\n", diffOut.c_str());
+  }
+  std::fflush(stdout);
+  return c.result.passed ? 0 : 3;
+#else
+  (void)args;
+  throw std::runtime_error(
+      "compare needs the OpenGL reference, and this tessera was built with -DTESSERA_GLREF=OFF");
+#endif
 }
 
 int runTechniques(const std::vector<std::string>& args) {
@@ -1026,10 +1176,11 @@ int main(int argc, char** argv) {
     if (cmd == "defaults") return runDefaults(args, argv[0]);
     if (cmd == "techniques") return runTechniques(args);
     if (cmd == "bake") return runBake(args);
+    if (cmd == "compare") return runCompare(args);
     if (cmd != "render")
       throw UsageError(cmd.empty()
-                           ? "no command (render, defaults, techniques, bake)"
-                           : "unknown command '" + cmd + "' (render, defaults, techniques, bake)");
+                           ? "no command (render, compare, defaults, techniques, bake)"
+                           : "unknown command '" + cmd + "' (render, compare, defaults, techniques, bake)");
     const Options o = parseRender(args);
     if (o.help) {
       std::fputs(kUsage, stdout);

@@ -28,8 +28,8 @@ install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # The same glTF scenes and debug views drawn with GLSL on the reference (for comparisons and the
 # benchmarks against llvmpipe).
-add_library(tessera_glscene STATIC src/scene_gl.cpp)
+add_library(tessera_glscene STATIC src/scene_gl.cpp src/compare_scene.cpp)
 add_library(tessera::glscene ALIAS tessera_glscene)
-target_link_libraries(tessera_glscene PUBLIC tessera_glref tessera_render tessera_flags)
+target_link_libraries(tessera_glscene PUBLIC tessera_glref tessera_render tessera_imagecompare tessera_flags)
 set_target_properties(tessera_glscene PROPERTIES EXPORT_NAME glscene OUTPUT_NAME tessera_glscene)
 install(TARGETS tessera_glscene EXPORT tesseraGlrefTargets)

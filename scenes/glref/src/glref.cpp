@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <unordered_map>
@@ -196,9 +197,41 @@ bool hasWord(const char* list, const char* name) {
 // The surfaceless display is one per process: eglGetPlatformDisplayEXT returns the same handle
 // every time, and eglTerminate would terminate it under every other Context. So displays are
 // counted and terminated with the last Context.
+// Device displays (Context::create(device, ...)) are counted the same way, one per device.
 std::mutex displayMutex;
-EGLDisplay sharedDisplay = EGL_NO_DISPLAY;
-int displayUsers = 0;
+struct SharedDisplay {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  int users = 0;
+};
+std::map<int, SharedDisplay> sharedDisplays;  // by device; -1: the surfaceless display
+
+// The EGL devices (eglQueryDevicesEXT), or the reason there are none.
+std::vector<EGLDeviceEXT> eglDevices(std::string& why) {
+  const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  if (!client || !(hasWord(client, "EGL_EXT_device_enumeration") ||
+                   hasWord(client, "EGL_EXT_device_base"))) {
+    why = "EGL_EXT_device_enumeration not supported";
+    return {};
+  }
+  auto query =
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  if (!query) {
+    why = "no eglQueryDevicesEXT";
+    return {};
+  }
+  EGLint n = 0;
+  if (!query(0, nullptr, &n) || n <= 0) {
+    why = "eglQueryDevicesEXT found no device";
+    return {};
+  }
+  std::vector<EGLDeviceEXT> d(static_cast<size_t>(n));
+  if (!query(n, d.data(), &n)) {
+    why = std::string("eglQueryDevicesEXT: ") + eglErrorName(eglGetError());
+    return {};
+  }
+  d.resize(size_t(n));
+  return d;
+}
 
 struct Framebuffer {
   GLuint fbo = 0, color = 0, depth = 0;
@@ -221,11 +254,12 @@ struct Texture {
 }  // namespace
 
 struct Context::Impl {
-  std::string create();
+  std::string create(int device);
   void destroy();
   EGLDisplay display = EGL_NO_DISPLAY;
   EGLContext context = EGL_NO_CONTEXT;
   bool displayCounted = false;  // this Context holds one count of the shared display
+  int device = -1;              // its key in sharedDisplays
   GL gl;
   int major = 0, minor = 0;
   std::unordered_set<GLuint> programs;
@@ -401,32 +435,47 @@ struct Context::Impl {
 
 // create()'s work; returns the reason on failure. Whatever was made so far is recorded in *this,
 // for destroy().
-std::string Context::Impl::create() {
+std::string Context::Impl::create(int device) {
   Impl& impl = *this;
   const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   if (!clientExtensions) return "no EGL client extensions (is an EGL vendor library installed?)";
   if (!hasWord(clientExtensions, "EGL_EXT_platform_base"))
     return "EGL_EXT_platform_base not supported";
-  if (!hasWord(clientExtensions, "EGL_MESA_platform_surfaceless"))
+  if (device < 0 && !hasWord(clientExtensions, "EGL_MESA_platform_surfaceless"))
     return "EGL_MESA_platform_surfaceless not supported (not Mesa's EGL?)";
+  if (device >= 0 && !hasWord(clientExtensions, "EGL_EXT_platform_device"))
+    return "EGL_EXT_platform_device not supported";
   auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
       eglGetProcAddress("eglGetPlatformDisplayEXT"));
   if (!getPlatformDisplay) return "no eglGetPlatformDisplayEXT";
 
   {
     std::lock_guard<std::mutex> lock(displayMutex);
-    if (displayUsers == 0) {
-      EGLDisplay d =
-          getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    SharedDisplay& shared = sharedDisplays[device];
+    if (shared.users == 0) {
+      EGLDisplay d = EGL_NO_DISPLAY;
+      if (device < 0) {
+        d = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+      } else {
+        std::string why;
+        const std::vector<EGLDeviceEXT> devices = eglDevices(why);
+        if (devices.empty()) return why;
+        if (size_t(device) >= devices.size())
+          return "no EGL device " + std::to_string(device) + " (the machine has " +
+                 std::to_string(devices.size()) + ": 0.." + std::to_string(devices.size() - 1) +
+                 ")";
+        d = getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[size_t(device)], nullptr);
+      }
       if (d == EGL_NO_DISPLAY) return "no EGL display";
       EGLint maj = 0, min = 0;
       if (!eglInitialize(d, &maj, &min))
         return std::string("eglInitialize: ") + eglErrorName(eglGetError());
-      sharedDisplay = d;
+      shared.display = d;
     }
-    ++displayUsers;
+    ++shared.users;
     impl.displayCounted = true;
-    impl.display = sharedDisplay;
+    impl.device = device;
+    impl.display = shared.display;
   }
 
   const char* displayExtensions = eglQueryString(impl.display, EGL_EXTENSIONS);
@@ -497,17 +546,42 @@ void Context::Impl::destroy() {
   if (impl.displayCounted) {
     impl.displayCounted = false;
     std::lock_guard<std::mutex> lock(displayMutex);
-    if (--displayUsers == 0) {
-      eglTerminate(sharedDisplay);
-      sharedDisplay = EGL_NO_DISPLAY;
+    SharedDisplay& shared = sharedDisplays[impl.device];
+    if (--shared.users == 0) {
+      eglTerminate(shared.display);
+      shared.display = EGL_NO_DISPLAY;
     }
   }
 }
 
-std::unique_ptr<Context> Context::create(std::string* why) {
+std::unique_ptr<Context> Context::create(std::string* why) { return create(-1, why); }
+
+std::vector<std::string> Context::devices(std::string* why) {
+  std::string reason;
+  const std::vector<EGLDeviceEXT> d = eglDevices(reason);
+  if (d.empty() && why) *why = reason;
+  auto queryString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+      eglGetProcAddress("eglQueryDeviceStringEXT"));
+  std::vector<std::string> names;
+  for (EGLDeviceEXT dev : d) {
+    std::string name;
+    if (queryString) {
+      const char* ext = queryString(dev, EGL_EXTENSIONS);
+      if (ext && hasWord(ext, "EGL_EXT_device_drm")) {
+        const char* file = queryString(dev, EGL_DRM_DEVICE_FILE_EXT);
+        if (file) name = file;
+      }
+      if (name.empty() && ext) name = ext;
+    }
+    names.push_back(name.empty() ? "(no description)" : name);
+  }
+  return names;
+}
+
+std::unique_ptr<Context> Context::create(int device, std::string* why) {
   try {
     auto impl = std::make_unique<Impl>();
-    std::string failure = impl->create();
+    std::string failure = impl->create(device);
     if (!failure.empty()) {
       impl->destroy();
       if (why) *why = failure;

@@ -59,6 +59,44 @@ in vec4 vColor;
 out vec4 fragColor;
 void main() { fragColor = vec4(vec3(gl_FragCoord.z), 1.0); })";
 
+// The normal and lod views, on the surfaces a SceneRenderer prepared (computed normals, the base
+// colour texture's coordinates with their transform applied on the CPU, as tessera's BaseVS and
+// NormalVS read them).
+const char* kPreparedVS = R"(#version 400 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec2 uv;
+uniform mat4 mvp;
+uniform mat3 normalMatrix;
+out vec3 vNormal;
+out vec2 vUv;
+void main() {
+  gl_Position = mvp * vec4(position, 1.0);
+  vNormal = normalMatrix * normal;
+  vUv = uv;
+})";
+
+// render.cpp's NormalFS: safeNormalize(n) * 0.5 + 0.5.
+const char* kNormalFS = R"(#version 400 core
+in vec3 vNormal;
+in vec2 vUv;
+out vec4 fragColor;
+void main() {
+  vec3 n = vNormal * inversesqrt(max(dot(vNormal, vNormal), 1e-30));
+  fragColor = vec4(n * 0.5 + 0.5, 1.0);
+})";
+
+// render.cpp's LodFS: textureQueryLod(base colour texture, or a 256x256 trilinear one).x / 8.
+const char* kLodFS = R"(#version 400 core
+in vec3 vNormal;
+in vec2 vUv;
+uniform sampler2D lodTexture;
+out vec4 fragColor;
+void main() {
+  float l = textureQueryLod(lodTexture, vUv).x / 8.0;
+  fragColor = vec4(l, l, l, 1.0);
+})";
+
 GLenum glFilter(Filter f, MipmapMode m) {
   if (m == MipmapMode::none) return f == Filter::nearest ? GL_NEAREST : GL_LINEAR;
   if (m == MipmapMode::nearest)
@@ -203,12 +241,29 @@ struct SceneGL::Impl {
   unsigned uploadCube(const TextureCube& c);
 };
 
+struct SceneGL::Prepared {
+  std::unique_ptr<scene::SceneRenderer> renderer;
+  struct Draw {
+    const techniques::Surface* surface;
+    unsigned mesh;
+    unsigned texture;
+    DrawState state;
+  };
+  std::vector<Draw> draws;
+  std::map<std::pair<const Texture2D*, int>, unsigned> textures;
+  Texture2D fallback;  // render.cpp's lodFallback
+};
+
 SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSettings& settingsIn)
     : impl_(new Impl{gl, settingsIn, 0, 0, {}, {}, {}, 0}) {
   Impl& m = *impl_;
   m.settings.convention = Convention::gl;
   if (m.settings.view == scene::View::shaded) {
     initShaded(gl, sc);
+    return;
+  }
+  if (m.settings.view == scene::View::normal || m.settings.view == scene::View::lod) {
+    initPrepared(gl, sc);
     return;
   }
   const char* fs = nullptr;
@@ -432,6 +487,64 @@ void SceneGL::initShaded(Context& gl, const scene::Scene& sc) {
   }
 }
 
+void SceneGL::initPrepared(Context& gl, const scene::Scene& sc) {
+  Impl& m = *impl_;
+  prepared_ = std::make_unique<Prepared>();
+  Prepared& P = *prepared_;
+  P.renderer = std::make_unique<scene::SceneRenderer>(sc, m.settings);
+  const bool lod = m.settings.view == scene::View::lod;
+  m.program = gl.program(kPreparedVS, lod ? kLodFS : kNormalFS);
+  m.framebuffer = gl.framebuffer(m.settings.width, m.settings.height, ColorFormat::rgba8, true);
+  {
+    std::vector<uint8_t> grey(256 * 256 * 4, 128);
+    P.fallback = Texture2D::fromPixels(256, 256, 4, 1, grey.data(), false);
+  }
+  for (const scene::SceneRenderer::PreparedDraw& pd : P.renderer->preparedDraws()) {
+    const techniques::Surface& s = *pd.surface;
+    const techniques::VertexInputs& v = s.vertices;
+    std::vector<float> data;
+    data.reserve(v.positions.size() * 8);
+    for (uint32_t i = 0; i < v.positions.size(); ++i) {
+      const glm::vec3 p = v.positions[i];
+      const glm::vec3 n = i < v.normals.size() ? v.normals[i] : glm::vec3(0.0f);
+      const glm::vec2 uv = techniques::texcoordOf(v, s.material.baseColor, i);
+      data.insert(data.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
+    }
+    MeshDesc md;
+    md.vertices = data.data();
+    md.vertexBytes = data.size() * sizeof(float);
+    md.strideBytes = 8 * sizeof(float);
+    md.attributes = {{0, 3, 0}, {1, 3, 3 * sizeof(float)}, {2, 2, 6 * sizeof(float)}};
+    md.indices = pd.indices.data();
+    md.indexCount = pd.indices.size();
+    Prepared::Draw d{&s, gl.mesh(md), 0, drawState(*pd.state)};
+    m.meshes.push_back(d.mesh);
+    if (lod) {
+      const sampler2D& base = s.material.baseColor.map;
+      d.texture = base ? m.uploadTexture(*base.image, base.sampler, P.textures)
+                       : m.uploadTexture(P.fallback, Sampler{}, P.textures);
+    }
+    P.draws.push_back(d);
+    m.triangles += pd.indices.size() / 3;
+  }
+}
+
+void SceneGL::renderPrepared() {
+  Impl& m = *impl_;
+  const float black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+  m.gl.clear(m.framebuffer, black, 1.0f);
+  for (const Prepared::Draw& d : prepared_->draws) {
+    m.gl.setUniformMat4(m.program, "mvp", &d.surface->mvp[0][0]);
+    if (m.gl.hasUniform(m.program, "normalMatrix"))
+      m.gl.setUniformMat3(m.program, "normalMatrix", &d.surface->normalMatrix[0][0]);
+    if (d.texture) {
+      m.gl.bindTexture(0, d.texture);
+      m.gl.setUniform(m.program, "lodTexture", 0);
+    }
+    m.gl.draw(m.framebuffer, m.program, d.mesh, d.state);
+  }
+}
+
 void SceneGL::renderShaded() {
   Impl& m = *impl_;
   Shaded& L = *shaded_;
@@ -547,6 +660,7 @@ SceneGL::~SceneGL() {
 
 void SceneGL::render() {
   if (shaded_) return renderShaded();
+  if (prepared_) return renderPrepared();
   Impl& m = *impl_;
   const float black[4] = {0.0f, 0.0f, 0.0f,
                           m.settings.view == scene::View::primitive ? 0.0f : 1.0f};

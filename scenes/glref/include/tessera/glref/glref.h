@@ -136,6 +136,14 @@ class Context {
   /// functions. Returns nullptr and fills *why (e.g. "no EGL display") when anything is
   /// unavailable; never throws.
   static std::unique_ptr<Context> create(std::string* why = nullptr);
+  /// The same on EGL device `device` of devices() (EGL_EXT_device_enumeration and
+  /// EGL_EXT_platform_device: a GPU driver's OpenGL, say, beside llvmpipe) instead of the
+  /// surfaceless display. nullptr with *why when there is no such device or it gives no context.
+  static std::unique_ptr<Context> create(int device, std::string* why);
+  /// The EGL devices of the machine, in eglQueryDevicesEXT's order, each described by its DRM
+  /// device file or its extensions ("EGL_MESA_device_software" for Mesa's software device).
+  /// Empty, with *why, when EGL cannot enumerate devices.
+  static std::vector<std::string> devices(std::string* why = nullptr);
   /// Deletes every object made here, destroys the context and, when it was the last Context of the
   /// process (the surfaceless display is one per process), calls eglTerminate.
   ~Context();

@@ -16,7 +16,8 @@ namespace tessera::glref {
 
 class SceneGL {
  public:
-  /// Supported views: basecolor, uv, primitive, depth, and the shaded view with any technique
+  /// Supported views: basecolor, uv, primitive, depth, normal, lod, and the shaded view with any
+  /// technique
   /// that has a GLSL twin (lit, toon; with or without an environment; RGBA32F). The shaded
   /// view draws the surfaces a tessera SceneRenderer prepares (computed normals and tangents,
   /// decoded textures uploaded level by level). `settings.convention` is ignored (always GL); the
@@ -35,9 +36,13 @@ class SceneGL {
  private:
   struct Impl;
   struct Shaded;
+  struct Prepared;
   std::unique_ptr<Impl> impl_;
   std::unique_ptr<Shaded> shaded_;
+  std::unique_ptr<Prepared> prepared_;
   void initShaded(Context& gl, const scene::Scene& scene);
+  void initPrepared(Context& gl, const scene::Scene& scene);
+  void renderPrepared();
   void renderShaded();
 };
 
