@@ -1,0 +1,6 @@
+# The image-compare kit (scenes/imagecompare, docs/image-compare.md): the comparisons on images
+# made by hand with expectations worked out from their definitions, the image files, the
+# GoogleTest assertions (failure files, TESSERA_UPDATE_GOLDENS), and `tessera diff` run as a
+# process.
+tessera_test(test_imagecompare test_compare.cpp)
+target_link_libraries(test_imagecompare PRIVATE tessera_imagecompare nlohmann_json::nlohmann_json)
