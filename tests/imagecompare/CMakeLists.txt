@@ -2,5 +2,6 @@
 # made by hand with expectations worked out from their definitions, the image files, the
 # GoogleTest assertions (failure files, TESSERA_UPDATE_GOLDENS), and `tessera diff` run as a
 # process.
-tessera_test(test_imagecompare test_compare.cpp)
-target_link_libraries(test_imagecompare PRIVATE tessera_imagecompare nlohmann_json::nlohmann_json)
+tessera_test(test_imagecompare test_compare.cpp test_image_io.cpp)
+target_link_libraries(test_imagecompare PRIVATE tessera_imagecompare OpenImageIO::OpenImageIO
+  nlohmann_json::nlohmann_json)

@@ -170,8 +170,12 @@ void saveImage(const Image& image, const std::string& path) {
     }
   }
   OIIO::ImageSpec spec(image.width, image.height, channels, type);
-  spec.attribute("oiio:ColorSpace", "Linear");  // the values as they are: no transfer function
-  spec.attribute("DateTime", "");               // no time stamp: the same image gives the same file
+  // The values as they are: no transfer function, no time stamp (the same image gives the same
+  // file), and straight alpha (OpenImageIO would otherwise divide the colour by alpha on its way
+  // into a PNG).
+  spec.attribute("oiio:ColorSpace", "Linear");
+  spec.attribute("DateTime", "");
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   if (!out->open(tmp.string(), spec)) fail(out->geterror());
   const bool ok = codes.empty() ? out->write_image(OIIO::TypeDesc::FLOAT, values.data())
                                 : out->write_image(OIIO::TypeDesc::UINT8, codes.data());
