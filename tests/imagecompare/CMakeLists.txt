@@ -5,3 +5,7 @@
 tessera_test(test_imagecompare test_compare.cpp test_image_io.cpp)
 target_link_libraries(test_imagecompare PRIVATE tessera_imagecompare OpenImageIO::OpenImageIO
   nlohmann_json::nlohmann_json)
+
+# EXPECT_IMAGE_MATCHES / ASSERT_IMAGE_MATCHES (header-only) with their failures intercepted.
+tessera_test(test_imagecompare_gtest test_gtest_helpers.cpp)
+target_link_libraries(test_imagecompare_gtest PRIVATE tessera_imagecompare)

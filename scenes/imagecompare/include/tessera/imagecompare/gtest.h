@@ -136,7 +136,9 @@ template <class Actual, class Golden>
   if (!fs::exists(goldenFile, ec)) {
     if (files.empty()) files = detail::saveFor(image, dir / (stem + ".actual" + ext));
     return ::testing::AssertionFailure()
-           << "the golden image " << golden << " (" << goldenExpr << ") does not exist.\n"
+           << "the golden image " << golden
+           << (goldenExpr[0] == '"' ? std::string() : " (" + std::string(goldenExpr) + ")")
+           << " does not exist.\n"
            << "Run the test with TESSERA_UPDATE_GOLDENS=1 to write it from " << actualExpr
            << ", then look at it before committing it. The actual image:\n"
            << files;
