@@ -1,6 +1,6 @@
-add_executable(tessera_cli main.cpp)
+add_executable(tessera_cli main.cpp diff.cpp)
 set_target_properties(tessera_cli PROPERTIES OUTPUT_NAME tessera RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_link_libraries(tessera_cli PRIVATE tessera_render)
+target_link_libraries(tessera_cli PRIVATE tessera_render tessera_imagecompare)
 install(TARGETS tessera_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_link_libraries(tessera_cli PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(tessera_cli PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,6 +3,7 @@
 //   tessera render SCENE [options]      render a .gltf/.glb or a scene file (.json) to an image
 //   tessera defaults [--out DIR]        render the default scene set into DIR
 //   tessera bake KIND HEIGHT -o OUT     pre-compute a surface-detail map from a height map
+//   tessera diff A B [options]          compare two images (diff.h)
 //
 // Exit status: 0 success; 1 failure: a file that cannot be read or written, a bad scene or scene
 // file (the message names the file and the element); 2 bad arguments (an unknown option, a
@@ -40,6 +41,8 @@
 #include "tessera/techniques/bake.h"
 #include "tessera/techniques/technique.h"
 
+#include "diff.h"
+
 using namespace tessera;
 namespace fs = std::filesystem;
 
@@ -58,6 +61,8 @@ const char* kUsage = R"(usage: tessera render SCENE [options]
        tessera defaults [--out DIR] [--scenes DIR] [--threads N] [--quiet]
        tessera techniques [NAME] [--glsl]
        tessera bake normal|horizon|cone|relaxed-cone|distance HEIGHT -o OUT [options]
+       tessera diff A B [--mode exact|threshold|ulp|fuzzy] [--tol N] [--ulp N] [--min-match F]
+                    [-o DIFF.png] [--json]
 
 SCENE is a .gltf or .glb file, or a scene file (.json) that names a glTF file and any of the
 options below (see docs/scenes.md); options on the command line override the scene file's.
@@ -71,6 +76,8 @@ map first; default its own size) or, for distance, WxHxD (default 256x256x32); -
 normal map's depth in uv units (default 0.05); --relief linear|nearest, the surface a relaxed
 cone is made for (the height map read with GL_LINEAR, the default, or GL_NEAREST); --time prints
 the bake's time on stdout; --threads N; --quiet.
+`diff` compares two image files like OpenImageIO's idiff: exit 0 when they agree, 3 when they
+do not (tessera diff --help lists its options; docs/image-compare.md).
 
 options:
   --size WxH            output size (default 1280x720)
@@ -977,10 +984,11 @@ int main(int argc, char** argv) {
     if (cmd == "defaults") return runDefaults(args, argv[0]);
     if (cmd == "techniques") return runTechniques(args);
     if (cmd == "bake") return runBake(args);
+    if (cmd == "diff") return runDiff(args);
     if (cmd != "render")
-      throw UsageError(cmd.empty()
-                           ? "no command (render, defaults, techniques, bake)"
-                           : "unknown command '" + cmd + "' (render, defaults, techniques, bake)");
+      throw UsageError(cmd.empty() ? "no command (render, defaults, techniques, bake, diff)"
+                                   : "unknown command '" + cmd +
+                                         "' (render, defaults, techniques, bake, diff)");
     const Options o = parseRender(args);
     if (o.help) {
       std::fputs(kUsage, stdout);
