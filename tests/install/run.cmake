@@ -22,6 +22,10 @@ step(${CMAKE_COMMAND} -S ${CONSUMER_SRC} -B ${WORK_DIR}/build -G ${GENERATOR}
      -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
 step(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 step(${WORK_DIR}/build/consumer)
+if(EXISTS ${WORK_DIR}/build/consumer_gtest)
+  step(${CMAKE_COMMAND} -E env TESSERA_IMAGE_OUTPUT_DIR=${WORK_DIR}/images
+       ${WORK_DIR}/build/consumer_gtest ${WORK_DIR}/golden.png)
+endif()
 if(WITH_GLREF)
   step(${CMAKE_COMMAND} -S ${CONSUMER_SRC} -B ${WORK_DIR}/build-glref -G ${GENERATOR}
        -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release -DWITH_GLREF=ON)

@@ -1,11 +1,15 @@
 // A program outside the tessera tree, built against the installed package: draws a triangle and
 // checks two pixels, then draws a camera scene the way the README shows and checks that it comes
 // out the right way up in both conventions, then draws a surface with the registry's lit
-// technique (its GLSL compiled into the library).
+// technique (its GLSL compiled into the library), then checks the first triangle's picture with
+// the image-compare kit (tessera::imagecompare), in memory.
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
+#include <tessera/imagecompare/compare.h>
+#include <tessera/imagecompare/report.h>
 #include <tessera/raster/pipeline.h>
 #include <tessera/raster/projection.h>
 #include <tessera/techniques/technique.h>
@@ -118,6 +122,24 @@ int main() {
     std::printf("consumer: lit gave %g, not 0.8\n", shaded.read(3, 3).r);
     return 1;
   }
+  // The image-compare kit on the first picture: all green, as drawn; one pixel off by 3 steps
+  // fails exact and passes a tolerance of 3, and the report names the pixel.
+  const tessera::Image drawn = tessera::Image::fromUint8(8, 8, 4, target.data(), target.rowPitch());
+  std::vector<uint8_t> green(8 * 8 * 4);
+  for (size_t i = 0; i < green.size(); i += 4) green[i + 1] = green[i + 3] = 255;
+  tessera::Image expected = tessera::Image::fromUint8(8, 8, 4, green.data());
+  if (!tessera::compareImages(drawn, expected, tessera::Threshold::exact()).passed) {
+    std::printf("consumer: the drawn picture is not all green\n");
+    return 1;
+  }
+  expected.at(5, 2, 1) = 252.0f / 255.0f;
+  const tessera::CompareResult off = tessera::compareImages(drawn, expected, {});
+  if (off.passed || off.worst.size() != 1 || off.worst[0].x != 5 || off.worst[0].y != 2 ||
+      !tessera::compareImages(drawn, expected, tessera::Threshold::tolerance(3)).passed) {
+    std::printf("consumer: imagecompare misjudged one pixel:\n%s", tessera::summary(off).c_str());
+    return 1;
+  }
+  std::printf("consumer: imagecompare: %s", tessera::summary(off).c_str());
   std::printf("consumer: ok\n");
   return 0;
 }
