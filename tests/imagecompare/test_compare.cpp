@@ -317,25 +317,36 @@ TEST(imagecompareMismatch, BadThresholdsAndImagesThrow) {
 }
 
 TEST(imagecompareWorst, FailingFirstThenByDifferenceThenRasterOrder) {
-  const Image a = flat8(6, 4, {100});
+  // An edge (0 left of column 4, 200 from it) that moved by one column passes fuzzy although its
+  // pixels differ by 200; three specks in flat areas fail with smaller differences.
+  std::vector<uint8_t> data;
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 8; ++x) data.push_back(x >= 4 ? 200 : 0);
+  const Image a = Image::fromUint8(8, 4, 1, data.data());
   Image b = a;
   auto set = [&](int x, int y, int code) { b.at(x, y, 0) = float(code) / 255.0f; };
-  set(5, 0, 101);  // passes a tolerance of 2
-  set(1, 3, 110);
-  set(0, 2, 120);
-  set(4, 1, 110);
-  const CompareResult r = compareImages(a, b, Threshold::tolerance(2), 3);
+  for (int y = 0; y < 4; ++y) set(4, y, 0);  // the edge at column 5
+  set(1, 3, 10);
+  set(7, 1, 220);
+  set(1, 0, 20);
+  const CompareResult r = compareImages(a, b, Threshold::fuzzy(2), 3);
+  EXPECT_EQ(r.failing(), 3u);
   ASSERT_EQ(r.worst.size(), 3u);
-  EXPECT_EQ(r.worst[0].x, 0);  // 20 steps
-  EXPECT_EQ(r.worst[0].y, 2);
-  EXPECT_EQ(r.worst[1].x, 4);  // 10 steps, earlier in raster order than (1, 3)
+  EXPECT_EQ(r.worst[0].x, 1);  // 20 steps, before (7, 1) in raster order
+  EXPECT_EQ(r.worst[0].y, 0);
+  EXPECT_EQ(r.worst[1].x, 7);
   EXPECT_EQ(r.worst[1].y, 1);
-  EXPECT_EQ(r.worst[2].x, 1);
+  EXPECT_EQ(r.worst[2].x, 1);  // 10 steps
   EXPECT_EQ(r.worst[2].y, 3);
-  const CompareResult all = compareImages(a, b, Threshold::tolerance(2), 10);
-  ASSERT_EQ(all.worst.size(), 4u);
-  EXPECT_TRUE(all.worst[3].passes);
-  EXPECT_EQ(all.worst[3].x, 5);
+  for (const auto& p : r.worst) EXPECT_FALSE(p.passes);
+  const CompareResult all = compareImages(a, b, Threshold::fuzzy(2), 10);
+  ASSERT_EQ(all.worst.size(), 7u);
+  for (int i = 3; i < 7; ++i) {
+    EXPECT_TRUE(all.worst[size_t(i)].passes);
+    EXPECT_EQ(all.worst[size_t(i)].x, 4);
+    EXPECT_EQ(all.worst[size_t(i)].y, i - 3);
+    EXPECT_NEAR(all.worst[size_t(i)].difference, 200.0 / 255.0, 1e-7);
+  }
 }
 
 TEST(imagecompareWorst, KeepsTheWorstOfManyPixels) {

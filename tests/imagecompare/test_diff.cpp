@@ -95,13 +95,14 @@ TEST(cliDiff, ExitStatusesAndReports) {
   tessera::saveImage(edgeImage(9), shifted);           // the edge one column to the right
   tessera::saveImage(edgeImage(8, 3, 5, 6), spotted);  // pixel (3, 5) 6 steps off black
   tessera::saveImage(Image::fromUint8(4, 4, 3, std::vector<uint8_t>(48, 0).data()), small);
-  const std::string heat = dir / "heat.png", noHeat = dir / "no-heat.png";
+  const std::string heat = dir / "heat.png", dim = dir / "dim.png", noHeat = dir / "no-heat.png";
   const auto r = runDiffs({
-      {a, same},                               // 0: identical
-      {a, shifted},                            // 1: exact fails
-      {a, shifted, "--mode", "fuzzy"},         // 2: the edge moved by a pixel
-      {a, shifted, "--tol", "254"},            // 3: threshold fails even so
-      {spotted, a, "--tol", "6"},              // 4: 6 steps pass a tolerance of 6
+      {a, same},                        // 0: identical
+      {a, shifted},                     // 1: exact fails
+      {a, shifted, "--mode", "fuzzy"},  // 2: the edge moved by a pixel
+      {a, shifted, "--tol", "254"},     // 3: threshold fails even so
+      {spotted, a, "--tol", "6", "-o",
+       dim},  // 4: 6 steps pass a tolerance of 6 (dim in the heat map)
       {spotted, a, "--tol", "5", "-o", heat},  // 5: and fail 5, with a heat map
       {spotted, a, "--ulp", "6"},              // 6: ulp mode, code steps
       {spotted, a, "--min-match", "0.99"},     // 7: 1 of 128 pixels may fail
@@ -129,6 +130,11 @@ TEST(cliDiff, ExitStatusesAndReports) {
   EXPECT_CONTAINS(r[3].out, "mode             threshold, tolerance 254/255");
 
   EXPECT_EQ(r[4].status, 0) << r[4].out;
+  const Image dimmed = tessera::loadImage(dim);
+  EXPECT_EQ(dimmed.pixels, tessera::heatMap(tessera::loadImage(spotted), tessera::loadImage(a),
+                                            tessera::Threshold::tolerance(6))
+                               .pixels);
+  EXPECT_NE(dimmed.pixels, tessera::loadImage(heat).pixels);  // the same pixel, passing: dimmer
   EXPECT_EQ(r[5].status, 3);
   EXPECT_CONTAINS(r[5].out, "(3, 5) difference 6/255, fails: actual (6, 6, 6) expected (0, 0, 0)");
   EXPECT_CONTAINS(r[5].err, "wrote the heat map " + heat);
@@ -166,8 +172,8 @@ TEST(cliDiff, ExitStatusesAndReports) {
   EXPECT_CONTAINS(r[12].err, text + ": not an image OpenImageIO can read");
   EXPECT_EQ(r[13].status, 1);
   EXPECT_CONTAINS(r[13].err, "h.png: cannot write");
-  // Nothing half-written: only the inputs and the one heat map are in the folder.
-  EXPECT_EQ(dir.files().size(), 7u);
+  // Nothing half-written: only the inputs and the two heat maps are in the folder.
+  EXPECT_EQ(dir.files().size(), 8u);
 }
 
 TEST(cliDiff, BadArgumentsExit2WithAMessage) {
