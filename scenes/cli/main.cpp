@@ -3,6 +3,7 @@
 //   tessera render SCENE [options]      render a .gltf/.glb or a scene file (.json) to an image
 //   tessera defaults [--out DIR]        render the default scene set into DIR
 //   tessera bake KIND HEIGHT -o OUT     pre-compute a surface-detail map from a height map
+//   tessera diff A B [options]          compare two images (diff.h)
 //
 // Exit status: 0 success; 1 failure: a file that cannot be read or written, a bad scene or scene
 // file (the message names the file and the element); 2 bad arguments (an unknown option, a
@@ -47,6 +48,8 @@
 #include "tessera/imagecompare/report.h"
 #endif
 
+#include "diff.h"
+
 using namespace tessera;
 namespace fs = std::filesystem;
 
@@ -66,6 +69,8 @@ const char* kUsage = R"(usage: tessera render SCENE [options]
        tessera defaults [--out DIR] [--scenes DIR] [--threads N] [--quiet]
        tessera techniques [NAME] [--glsl]
        tessera bake normal|horizon|cone|relaxed-cone|distance HEIGHT -o OUT [options]
+       tessera diff A B [--mode exact|threshold|ulp|fuzzy] [--tol N] [--ulp N] [--min-match F]
+                    [-o DIFF.png] [--json]
 
 SCENE is a .gltf or .glb file, or a scene file (.json) that names a glTF file and any of the
 options below (see docs/scenes.md); options on the command line override the scene file's.
@@ -85,6 +90,8 @@ map first; default its own size) or, for distance, WxHxD (default 256x256x32); -
 normal map's depth in uv units (default 0.05); --relief linear|nearest, the surface a relaxed
 cone is made for (the height map read with GL_LINEAR, the default, or GL_NEAREST); --time prints
 the bake's time on stdout; --threads N; --quiet.
+`diff` compares two image files like OpenImageIO's idiff: exit 0 when they agree, 3 when they
+do not (tessera diff --help lists its options; docs/image-compare.md).
 
 options:
   --size WxH            output size (default 1280x720)
@@ -1177,10 +1184,12 @@ int main(int argc, char** argv) {
     if (cmd == "techniques") return runTechniques(args);
     if (cmd == "bake") return runBake(args);
     if (cmd == "compare") return runCompare(args);
+    if (cmd == "diff") return runDiff(args);
     if (cmd != "render")
       throw UsageError(cmd.empty()
-                           ? "no command (render, compare, defaults, techniques, bake)"
-                           : "unknown command '" + cmd + "' (render, compare, defaults, techniques, bake)");
+                           ? "no command (render, compare, diff, defaults, techniques, bake)"
+                           : "unknown command '" + cmd +
+                                 "' (render, compare, diff, defaults, techniques, bake)");
     const Options o = parseRender(args);
     if (o.help) {
       std::fputs(kUsage, stdout);

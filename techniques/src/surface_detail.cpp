@@ -94,6 +94,15 @@ class DetailProgram : public TraceableProgram {
     return tessera::drawTraceable(call, fb, vs, fs, trace);
   }
 
+  /// The height map, the tangent vectors and the output mode; each technique adds its maps.
+  GlslBindings glslBindings(const DrawCall& call, const Surface& s) const override {
+    GlslBindings b;
+    b.textures.push_back({"height", height_.image});
+    b.derivatives = derivatives(s, call);
+    b.intUniforms.push_back({"outputMode", int(frame_.output)});
+    return b;
+  }
+
  private:
   /// The surface's dp/du and dp/dv per vertex, computed on its first draw and kept.
   std::shared_ptr<const SurfaceDerivatives> derivatives(const Surface& s,
@@ -261,6 +270,13 @@ class ConeProgram final : public DetailProgram {
     fs.cones = {cones_.get(), nearest};
     return drawWith(call, fb, s, fs, trace);
   }
+  GlslBindings glslBindings(const DrawCall& call, const Surface& s) const override {
+    GlslBindings b = DetailProgram::glslBindings(call, s);
+    GlslBindings::Texture t{"cones", cones_.get()};
+    t.nearest = true;
+    b.textures.push_back(t);
+    return b;
+  }
 
  private:
   int steps_, refine_;
@@ -301,6 +317,16 @@ class SphereTraceProgram final : public DetailProgram {
     fs.distance = {volume_.get(), trilinear};
     fs.size = glm::vec3(float(volume_->width()), float(volume_->height()), float(volume_->depth()));
     return drawWith(call, fb, s, fs, trace);
+  }
+  GlslBindings glslBindings(const DrawCall& call, const Surface& s) const override {
+    GlslBindings b = DetailProgram::glslBindings(call, s);
+    GlslBindings::Texture t{"distance"};
+    t.texture3D = volume_.get();
+    b.textures.push_back(t);
+    b.uniforms.push_back(
+        {"volumeSize",
+         {float(volume_->width()), float(volume_->height()), float(volume_->depth())}});
+    return b;
   }
 
  private:
@@ -345,6 +371,12 @@ class HorizonProgram final : public DetailProgram {
     fs.horizon4567 = {&(*maps_)[1], {}};
     return drawWith(call, fb, s, fs, trace);
   }
+  GlslBindings glslBindings(const DrawCall& call, const Surface& s) const override {
+    GlslBindings b = DetailProgram::glslBindings(call, s);
+    b.textures.push_back({"horizon0123", &(*maps_)[0]});
+    b.textures.push_back({"horizon4567", &(*maps_)[1]});
+    return b;
+  }
 
  private:
   float softness_;
@@ -372,6 +404,37 @@ class ReliefPrewarpProgram final : public DetailProgram {
   using DetailProgram::DetailProgram;
   DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
                    PixelTrace* trace) const override {
+    const PrewarpedImage w = warp(call, s);
+    const Texture2D warped = prewarpTexture(w);
+    ReliefPrewarpFS fs;
+    fs.warped = {&warped, nearest()};
+    fs.uvOrigin = w.uvOrigin;
+    fs.uvExtent = w.uvExtent();
+    return drawWith(call, fb, s, fs, trace);
+  }
+  GlslBindings glslBindings(const DrawCall& call, const Surface& s) const override {
+    GlslBindings b = DetailProgram::glslBindings(call, s);
+    const PrewarpedImage w = warp(call, s);
+    auto warped = std::make_shared<const Texture2D>(prewarpTexture(w));
+    GlslBindings::Texture t{"warped", warped.get()};
+    t.nearest = t.clampToEdge = true;
+    b.textures.push_back(t);
+    b.keepAlive.push_back(warped);
+    b.uniforms.push_back({"uvOrigin", {w.uvOrigin.x, w.uvOrigin.y}});
+    b.uniforms.push_back({"uvExtent", {w.uvExtent().x, w.uvExtent().y}});
+    return b;
+  }
+
+ private:
+  static Sampler nearest() {
+    Sampler n;
+    n.magFilter = n.minFilter = Filter::nearest;
+    n.mipmapMode = MipmapMode::none;
+    n.addressModeU = n.addressModeV = AddressMode::clampToEdge;
+    return n;
+  }
+  // The surface's image warped for this frame's eye (CPU, once per draw).
+  PrewarpedImage warp(const DrawCall& call, const Surface& s) const {
     const std::vector<uint32_t> indices = triangles(call);
     const VertexInputs& v = s.vertices;
     if (v.normals.size() != v.positions.size() || v.texcoords[0].size() != v.positions.size())
@@ -382,18 +445,7 @@ class ReliefPrewarpProgram final : public DetailProgram {
     const PlanarFrame plane = planarFrame(s, indices, uvMin, uvMax);
     const glm::vec3 eye = glm::vec3(glm::inverse(s.world) * glm::vec4(frame_.eye, 1.0f));
     const glm::vec3 towards = glm::normalize(glm::inverse(s.model) * towardsViewer_);
-    const PrewarpedImage w =
-        prewarp(*height_.image, plane, depth_, eye, frame_.orthographic, towards, uvMin, uvMax);
-    const Texture2D warped = prewarpTexture(w);
-    ReliefPrewarpFS fs;
-    Sampler nearest;
-    nearest.magFilter = nearest.minFilter = Filter::nearest;
-    nearest.mipmapMode = MipmapMode::none;
-    nearest.addressModeU = nearest.addressModeV = AddressMode::clampToEdge;
-    fs.warped = {&warped, nearest};
-    fs.uvOrigin = w.uvOrigin;
-    fs.uvExtent = w.uvExtent();
-    return drawWith(call, fb, s, fs, trace);
+    return prewarp(*height_.image, plane, depth_, eye, frame_.orthographic, towards, uvMin, uvMax);
   }
 };
 

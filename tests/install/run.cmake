@@ -22,10 +22,25 @@ step(${CMAKE_COMMAND} -S ${CONSUMER_SRC} -B ${WORK_DIR}/build -G ${GENERATOR}
      -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
 step(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 step(${WORK_DIR}/build/consumer)
+if(EXISTS ${WORK_DIR}/build/consumer_gtest)
+  step(${CMAKE_COMMAND} -E env TESSERA_IMAGE_OUTPUT_DIR=${WORK_DIR}/images
+       ${WORK_DIR}/build/consumer_gtest ${WORK_DIR}/golden.png)
+endif()
 if(WITH_GLREF)
   step(${CMAKE_COMMAND} -S ${CONSUMER_SRC} -B ${WORK_DIR}/build-glref -G ${GENERATOR}
        -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release -DWITH_GLREF=ON)
   step(${CMAKE_COMMAND} --build ${WORK_DIR}/build-glref)
   step(${WORK_DIR}/build-glref/consumer_glref)
+  # docs/debugging.md's worked example: a user's technique compared with its GLSL. It needs an
+  # OpenGL context; where EGL gives none (consumer_glref says so), it is built but not run.
+  step(${CMAKE_COMMAND} -S ${EXAMPLE_SRC} -B ${WORK_DIR}/build-example -G ${GENERATOR}
+       -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
+  step(${CMAKE_COMMAND} --build ${WORK_DIR}/build-example)
+  execute_process(COMMAND ${WORK_DIR}/build-glref/consumer_glref OUTPUT_VARIABLE glout)
+  if(glout MATCHES "no OpenGL")
+    message(STATUS "compare_my_shader built; not run: ${glout}")
+  else()
+    step(${WORK_DIR}/build-example/compare_my_shader ${EXAMPLE_SCENE})
+  endif()
 endif()
 message(STATUS "installed tessera builds and runs in a separate project")

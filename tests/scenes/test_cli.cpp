@@ -794,3 +794,52 @@ TEST(cli, PixelPrintsTheHistoryAndWritesTheSameImage) {
   }
   EXPECT_FALSE(fs::exists(dir / "x.png"));
 }
+
+TEST(cli, CompareReportsAgreementWithOpenGlAndExits0Or3) {
+#if !TESSERA_HAVE_GLREF
+  GTEST_SKIP() << "built with -DTESSERA_GLREF=OFF: tessera compare is not available";
+#else
+  TempDir dir;
+  const std::vector<std::string> box = {"compare", kBox, "--size", "160x120", "--quiet"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = box;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  const std::string heat = (dir / "heat.png");
+  const std::vector<Result> r = runAll({
+      with({"--view", "primitive"}),                 // 0: identical coverage
+      with({"--view", "basecolor", "-o", heat}),     // 1: differs, tol 0
+      with({"--view", "basecolor", "--tol", "12"}),  // 2: within 12/255
+      with({"--view", "basecolor", "--tol", "1", "--min-match", "0.9", "--json"}),  // 3
+      with({"--view", "overdraw"}),                      // 4: no GL counterpart
+      with({"--view", "uv", "--convention", "vulkan"}),  // 5
+      with({"--view", "uv", "--gl-device", "999"}),      // 6
+      with({"--view", "uv", "--tol", "-1"}),             // 7
+  });
+  if (r[0].err.find("no OpenGL context") != std::string::npos)
+    GTEST_SKIP() << "no OpenGL context through EGL: " << r[0].err;
+  EXPECT_EQ(r[0].status, 0) << r[0].out << r[0].err;
+  EXPECT_NE(r[0].out.find("identical        19200 of 19200 pixels (100.000%)"), std::string::npos)
+      << r[0].out;
+  EXPECT_NE(r[0].out.find("reference: llvmpipe"), std::string::npos) << r[0].out;
+  EXPECT_EQ(r[1].status, 3) << r[1].out << r[1].err;
+  EXPECT_NE(r[1].out.find("FAIL"), std::string::npos) << r[1].out;
+  EXPECT_NE(r[1].out.find("worst pixels"), std::string::npos) << r[1].out;
+  EXPECT_NE(r[1].out.find("heat map: " + heat), std::string::npos) << r[1].out;
+  EXPECT_TRUE(fs::exists(heat));
+  EXPECT_EQ(r[2].status, 0) << r[2].out << r[2].err;
+  EXPECT_EQ(r[3].status, 0) << r[3].out << r[3].err;
+  const json j = json::parse(r[3].out);
+  EXPECT_EQ(j["shading"], "view basecolor");
+  EXPECT_EQ(j["report"]["pixels"], 19200);
+  EXPECT_GT(j["report"]["identical"].get<int>(), 15000);
+  EXPECT_EQ(r[4].status, 2);
+  EXPECT_NE(r[4].err.find("no GL counterpart for view overdraw"), std::string::npos) << r[4].err;
+  EXPECT_EQ(r[5].status, 2);
+  EXPECT_NE(r[5].err.find("GL convention"), std::string::npos) << r[5].err;
+  EXPECT_EQ(r[6].status, 2);
+  EXPECT_NE(r[6].err.find("--gl-device 999"), std::string::npos) << r[6].err;
+  EXPECT_EQ(r[7].status, 2);
+#endif
+}

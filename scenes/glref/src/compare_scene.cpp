@@ -10,9 +10,13 @@
 namespace tessera::glref {
 
 SceneComparison compareScene(const scene::Scene& scene, const scene::RenderSettings& settings,
-                           int glDevice, const Threshold& threshold, size_t worst) {
+                             int glDevice, const Threshold& threshold, size_t worst) {
   if (settings.convention != Convention::gl)
     throw NotComparable("compare renders in the GL convention, OpenGL's own");
+  if (settings.subdivision.mode != scene::Subdivision::Mode::off)
+    throw NotComparable(
+        "--subdivide and --displace: the GL reference draws the scene's own triangles, without a "
+        "tessellation stage");
   if (settings.view == scene::View::shaded) {
     const techniques::Technique* t = techniques::findTechnique(settings.technique);
     if (t && t->glsl.empty())
@@ -29,7 +33,8 @@ SceneComparison compareScene(const scene::Scene& scene, const scene::RenderSetti
   }
   SceneComparison r;
   r.reference = gl->renderer() + ", OpenGL " + gl->version();
-  r.reference += glDevice < 0 ? " (EGL surfaceless)" : " (EGL device " + std::to_string(glDevice) + ")";
+  r.reference +=
+      glDevice < 0 ? " (EGL surfaceless)" : " (EGL device " + std::to_string(glDevice) + ")";
   const scene::SceneRenderer renderer(scene, settings);
   std::unique_ptr<SceneGL> ref;
   try {

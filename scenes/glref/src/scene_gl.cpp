@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "tessera/scenes/environment.h"
+#include "tessera/techniques/displacement.h"
 #include "tessera/techniques/shaderlib.h"
 #include "tessera/techniques/technique.h"
 
@@ -96,6 +97,40 @@ void main() {
   float l = textureQueryLod(lodTexture, vUv).x / 8.0;
   fragColor = vec4(l, l, l, 1.0);
 })";
+
+// 3D textures through raw GL (Context wraps 2D and cube ones): level 0 as RGBA32F, trilinear,
+// repeat in s and t, clamp in r (GlslBindings::Texture::texture3D).
+unsigned uploadVolume(Context& gl, const Texture3D& t) {
+  auto genTextures = reinterpret_cast<PFNGLGENTEXTURESPROC>(gl.proc("glGenTextures"));
+  auto bindTexture = reinterpret_cast<PFNGLBINDTEXTUREPROC>(gl.proc("glBindTexture"));
+  auto texImage3D = reinterpret_cast<PFNGLTEXIMAGE3DPROC>(gl.proc("glTexImage3D"));
+  auto texParameteri = reinterpret_cast<PFNGLTEXPARAMETERIPROC>(gl.proc("glTexParameteri"));
+  std::vector<glm::vec4> texels;
+  texels.reserve(size_t(t.width()) * size_t(t.height()) * size_t(t.depth()));
+  for (int z = 0; z < t.depth(); ++z)
+    for (int y = 0; y < t.height(); ++y)
+      for (int x = 0; x < t.width(); ++x) texels.push_back(t.texel(0, x, y, z));
+  GLuint name = 0;
+  genTextures(1, &name);
+  bindTexture(GL_TEXTURE_3D, name);
+  texImage3D(GL_TEXTURE_3D, 0, GL_RGBA32F, t.width(), t.height(), t.depth(), 0, GL_RGBA, GL_FLOAT,
+             texels.data());
+  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  bindTexture(GL_TEXTURE_3D, 0);
+  return name;
+}
+void bindVolume(Context& gl, unsigned unit, unsigned name) {
+  auto activeTexture = reinterpret_cast<PFNGLACTIVETEXTUREPROC>(gl.proc("glActiveTexture"));
+  auto bindTexture = reinterpret_cast<PFNGLBINDTEXTUREPROC>(gl.proc("glBindTexture"));
+  activeTexture(GL_TEXTURE0 + unit);
+  bindTexture(GL_TEXTURE_3D, name);
+  activeTexture(GL_TEXTURE0);
+}
 
 GLenum glFilter(Filter f, MipmapMode m) {
   if (m == MipmapMode::none) return f == Filter::nearest ? GL_NEAREST : GL_LINEAR;
@@ -202,7 +237,10 @@ struct SceneGL::Shaded {
     unsigned mesh;
     unsigned textures[5] = {};  // base, normal, emissive, metallicRoughness, occlusion
     DrawState state;
+    techniques::GlslBindings bindings;  // the technique's own textures and uniforms
+    std::vector<unsigned> extra;        // bindings.textures, uploaded (3D ones by raw GL)
   };
+  std::vector<unsigned> volumes;  // 3D textures (raw GL names), deleted with the scene
   std::vector<Draw> draws;
   size_t opaqueDraws = 0;
   std::map<std::pair<const Texture2D*, int>, unsigned> textures;
@@ -445,9 +483,13 @@ void SceneGL::initShaded(Context& gl, const scene::Scene& sc) {
   for (const scene::SceneRenderer::PreparedDraw& pd : L.renderer->preparedDraws()) {
     const techniques::Surface& s = *pd.surface;
     const techniques::VertexInputs& v = s.vertices;
-    // position, normal, tangent, texcoord0, texcoord1, color, with glTF's defaults.
+    techniques::GlslBindings bindings = L.renderer->glslBindings(pd);
+    const techniques::SurfaceDerivatives* dp = bindings.derivatives.get();
+    const size_t stride = dp ? 24 : 18;
+    // position, normal, tangent, texcoord0, texcoord1, color, with glTF's defaults, and the
+    // tangent vectors dp/du, dp/dv where the technique reads them.
     std::vector<float> data;
-    data.reserve(v.positions.size() * 18);
+    data.reserve(v.positions.size() * stride);
     for (uint32_t i = 0; i < v.positions.size(); ++i) {
       const glm::vec3 p = v.positions[i];
       const glm::vec3 n = i < v.normals.size() ? v.normals[i] : glm::vec3(0.0f);
@@ -457,17 +499,26 @@ void SceneGL::initShaded(Context& gl, const scene::Scene& sc) {
       const glm::vec4 c = techniques::colorOf(v, i);
       data.insert(data.end(), {p.x, p.y, p.z, n.x, n.y, n.z, tg.x, tg.y, tg.z, tg.w, t0.x, t0.y,
                                t1.x, t1.y, c.x, c.y, c.z, c.w});
+      if (dp) {
+        const glm::vec3 du = i < dp->dpdu.size() ? dp->dpdu[i] : glm::vec3(0.0f);
+        const glm::vec3 dv = i < dp->dpdv.size() ? dp->dpdv[i] : glm::vec3(0.0f);
+        data.insert(data.end(), {du.x, du.y, du.z, dv.x, dv.y, dv.z});
+      }
     }
     MeshDesc md;
     md.vertices = data.data();
     md.vertexBytes = data.size() * sizeof(float);
-    md.strideBytes = 18 * sizeof(float);
+    md.strideBytes = stride * sizeof(float);
     md.attributes = {{0, 3, 0},
                      {1, 3, 3 * sizeof(float)},
                      {2, 4, 6 * sizeof(float)},
                      {3, 2, 10 * sizeof(float)},
                      {4, 2, 12 * sizeof(float)},
                      {5, 4, 14 * sizeof(float)}};
+    if (dp) {
+      md.attributes.push_back({6, 3, 18 * sizeof(float)});
+      md.attributes.push_back({7, 3, 21 * sizeof(float)});
+    }
     md.indices = pd.indices.data();
     md.indexCount = pd.indices.size();
     Shaded::Draw d;
@@ -481,6 +532,21 @@ void SceneGL::initShaded(Context& gl, const scene::Scene& sc) {
       if (*bound[k])
         d.textures[k] = m.uploadTexture(*bound[k]->map.image, bound[k]->map.sampler, L.textures);
     d.state = drawState(*pd.state);
+    for (const techniques::GlslBindings::Texture& t : bindings.textures) {
+      if (t.texture3D) {
+        d.extra.push_back(uploadVolume(gl, *t.texture3D));
+        L.volumes.push_back(d.extra.back());
+        continue;
+      }
+      Sampler smp;
+      if (t.nearest) {
+        smp.magFilter = smp.minFilter = Filter::nearest;
+        smp.mipmapMode = MipmapMode::none;
+      }
+      if (t.clampToEdge) smp.addressModeU = smp.addressModeV = AddressMode::clampToEdge;
+      d.extra.push_back(m.uploadTexture(*t.texture2D, smp, L.textures));
+    }
+    d.bindings = std::move(bindings);
     if (mt.alphaMode != techniques::AlphaMode::blend) L.opaqueDraws = L.draws.size() + 1;
     L.draws.push_back(d);
     m.triangles += pd.indices.size() / 3;
@@ -644,6 +710,27 @@ void SceneGL::renderShaded() {
       gl.bindTexture(5, L.radiance, true);
       gl.bindTexture(6, L.irradiance, true);
     }
+    // The technique's own textures from unit 7 on, then its uniforms.
+    for (size_t k = 0; k < d.extra.size(); ++k) {
+      const techniques::GlslBindings::Texture& t = d.bindings.textures[k];
+      const unsigned unit = unsigned(7 + k);
+      if (t.texture3D) {
+        bindVolume(gl, unit, d.extra[k]);
+      } else {
+        gl.bindTexture(unit, d.extra[k]);
+      }
+      seti(t.uniform.c_str(), int(unit));
+    }
+    for (const auto& [name, v] : d.bindings.uniforms) {
+      if (!gl.hasUniform(p, name.c_str())) continue;
+      if (v.size() == 3)
+        gl.setUniformVec3(p, name.c_str(), v.data());
+      else if (v.size() == 2)
+        gl.setUniformVec2(p, name.c_str(), v.data());
+      else
+        gl.setUniform(p, name.c_str(), v[0]);
+    }
+    for (const auto& [name, v] : d.bindings.intUniforms) seti(name.c_str(), v);
     gl.draw(m.framebuffer, p, d.mesh, d.state);
   }
   if (L.env && L.opaqueDraws == L.draws.size()) drawBackground();
@@ -651,6 +738,10 @@ void SceneGL::renderShaded() {
 
 SceneGL::~SceneGL() {
   Impl& m = *impl_;
+  if (shaded_ && !shaded_->volumes.empty()) {
+    auto deleteTextures = reinterpret_cast<PFNGLDELETETEXTURESPROC>(m.gl.proc("glDeleteTextures"));
+    deleteTextures(GLsizei(shaded_->volumes.size()), shaded_->volumes.data());
+  }
   if (shaded_ && shaded_->background) m.gl.releaseProgram(shaded_->background);
   for (unsigned mesh : m.meshes) m.gl.releaseMesh(mesh);
   for (unsigned t : m.textures) m.gl.releaseTexture(t);

@@ -709,6 +709,17 @@ const SceneRenderer::TessellationTotals& SceneRenderer::lastTessellation() const
   return impl_->tessTotals;
 }
 
+techniques::GlslBindings SceneRenderer::glslBindings(const PreparedDraw& d) const {
+  if (!impl_->program) return {};
+  DrawCall call;
+  call.state = *d.state;
+  call.vertexCount = uint32_t(d.surface->vertices.positions.size());
+  call.indexType = IndexType::u32;
+  call.indices = d.indices.data();
+  call.indexCount = uint32_t(d.indices.size());
+  return impl_->program->glslBindings(call, *d.surface);
+}
+
 std::vector<std::string> SceneRenderer::drawLabels() const {
   const Impl& m = *impl_;
   std::vector<std::string> r;

@@ -22,6 +22,7 @@
 
 #include "tessera/raster/pipeline.h"
 #include "tessera/raster/target.h"
+#include "tessera/shading/texture3d.h"
 #include "tessera/techniques/surface.h"
 
 namespace tessera::techniques {
@@ -82,6 +83,29 @@ struct Needs {
   std::vector<std::string> materialTextures;
 };
 
+struct SurfaceDerivatives;
+
+/// What a technique's GLSL twin reads beyond GlslSource's fixed protocol, for one surface: the
+/// textures its program made or loaded (a height map, a baked cone map), the surface's tangent
+/// vectors, and uniforms of its own. A GL host (scenes/glref) binds these to draw the frame the
+/// program draws, with the same texels.
+struct GlslBindings {
+  struct Texture {
+    std::string uniform;  ///< the sampler's name in the GLSL
+    const Texture2D* texture2D = nullptr;
+    const Texture3D* texture3D = nullptr;  ///< level 0, trilinear, repeat in s and t, clamp in r
+    bool nearest = false;                  ///< GL_NEAREST and level 0 only (else trilinear)
+    bool clampToEdge = false;              ///< else repeat
+  };
+  std::vector<Texture> textures;
+  std::vector<std::pair<std::string, std::vector<float>>> uniforms;  ///< float, vec2 or vec3
+  std::vector<std::pair<std::string, int>> intUniforms;
+  /// dp/du and dp/dv per vertex, for surface_detail.vert's attributes 6 and 7; null: none.
+  std::shared_ptr<const SurfaceDerivatives> derivatives;
+  /// What the pointers above point into, kept alive with the bindings.
+  std::vector<std::shared_ptr<const void>> keepAlive;
+};
+
 /// A technique bound to its parameters and one frame: draws surfaces.
 class Program {
  public:
@@ -101,6 +125,11 @@ class Program {
   virtual bool hasBackground() const { return false; }
   virtual DrawStats drawBackground(const Framebuffer& /*fb*/) const { return {}; }
   virtual DrawStats drawBackgroundTraced(const Framebuffer& fb, PixelTrace& trace) const;
+  /// What the technique's GLSL needs bound to draw `surface` as draw() draws it (see
+  /// GlslBindings); none by default.
+  virtual GlslBindings glslBindings(const DrawCall& /*call*/, const Surface& /*surface*/) const {
+    return {};
+  }
 };
 
 /// A Program whose draws are traced by the same code that renders them: implement render() (and

@@ -43,6 +43,7 @@
 #include "tessera/shading/sampler.h"
 #include "tessera/shading/texture.h"
 #include "tessera/techniques/surface.h"
+#include "tessera/techniques/technique.h"
 
 namespace tessera::scene {
 
@@ -144,6 +145,9 @@ class SceneRenderer {
   };
   /// Every draw in the order render() issues them (opaque and mask, then blend).
   std::vector<PreparedDraw> preparedDraws() const;
+  /// What the technique's GLSL twin needs bound to draw `draw` as render() does (technique.h's
+  /// GlslBindings: the program's own textures, tangent vectors, uniforms); none for views.
+  techniques::GlslBindings glslBindings(const PreparedDraw& draw) const;
   /// The frame's clear colour (linear).
   glm::vec4 clearColor() const;
 
