@@ -52,12 +52,13 @@ Image flipVertical(const Image& image);
 /// image OpenImageIO can read, a read error.
 Image loadImage(const std::string& path);
 
-/// Writes `image` to `path`, the format chosen by the extension: .png as 8 bits per channel (float
-/// values clamped to 0..1 and rounded to the nearest code), .exr as 32-bit float, .hdr as RGB
-/// float (alpha dropped; a one-channel image is written as grey), other extensions as OpenImageIO
-/// writes them (8-bit images as 8-bit, float images as float where the format holds it). The file
-/// is written under a temporary name beside `path` and renamed into place, so a failure leaves no
-/// partial file. Throws std::runtime_error naming the file and the problem.
+/// Writes `image` to `path`, the format chosen by the extension: .png as 8 bits per channel
+/// (float values clamped to 0..1 and rounded to the nearest code), .exr as 32-bit float, .hdr as
+/// RGB float (alpha dropped; a one-channel image is written as grey, a two-channel one refused),
+/// other extensions as OpenImageIO writes them (8-bit images as 8-bit, float images as float
+/// where the format holds it). Alpha is written straight, as stored. The file is written under a
+/// temporary name beside `path` and renamed into place, so a failure leaves no partial file.
+/// Throws std::runtime_error naming the file and the problem.
 void saveImage(const Image& image, const std::string& path);
 
 }  // namespace tessera

@@ -16,10 +16,10 @@ std::string summary(const CompareResult& result);
 
 /// One JSON object (no trailing newline): passed, error, width, height, channels, eight_bit,
 /// mode, tol, ulps, min_match, min_psnr, pixels, identical, within_threshold, match_fraction,
-/// max_difference (per channel), max_difference_all, max_ulps, psnr (the strings "inf" and
-/// "-inf" when infinite, which JSON numbers cannot be),
-/// worst: [{x, y, actual, expected, difference, ulps, passes}]. Differences are in value units
-/// (code / 255 for 8-bit) in every field.
+/// max_difference (per channel), max_difference_all, max_ulps, psnr, and worst: [{x, y, actual,
+/// expected, difference, ulps, passes}]. Differences are in value units (code / 255 for 8-bit),
+/// tol in the comparison's unit as given; an infinite PSNR or difference is the string "inf" (or
+/// "-inf"), which JSON numbers cannot hold, and a NaN pixel value is null.
 std::string jsonReport(const CompareResult& result);
 
 }  // namespace tessera
