@@ -226,5 +226,5 @@ TEST(cliDiff, ListedInTheToolsUsage) {
   const std::string bad = quote(TESSERA_CLI) + " frobnicate 2>" + quote(io / "err");
   const int raw = std::system(bad.c_str());
   EXPECT_EQ(WEXITSTATUS(raw), 2);
-  EXPECT_CONTAINS(readText(io / "err"), "(render, defaults, techniques, bake, diff)");
+  EXPECT_CONTAINS(readText(io / "err"), "bake, diff)");  // the list of commands names it
 }
