@@ -226,5 +226,11 @@ TEST(cliDiff, ListedInTheToolsUsage) {
   const std::string bad = quote(TESSERA_CLI) + " frobnicate 2>" + quote(io / "err");
   const int raw = std::system(bad.c_str());
   EXPECT_EQ(WEXITSTATUS(raw), 2);
-  EXPECT_CONTAINS(readText(io / "err"), "bake, diff)");  // the list of commands names it
+  // The unknown-command message lists the commands, diff among them (in whatever order).
+  const std::string err = readText(io / "err");
+  const size_t open = err.find("' ("), close = err.find(')', open);
+  ASSERT_NE(open, std::string::npos) << err;
+  ASSERT_NE(close, std::string::npos) << err;
+  const std::string list = ", " + err.substr(open + 3, close - open - 3) + ",";
+  EXPECT_CONTAINS(list, ", diff,");
 }
