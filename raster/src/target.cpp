@@ -198,6 +198,9 @@ void writeImage(const ColorTarget& target, const std::string& path) {
   // No time stamp: the same image gives the same file (OpenEXR's writer would otherwise record
   // the current date).
   spec.attribute("DateTime", "");
+  // The pixels are straight colour, as PNG stores it: without this, OpenImageIO takes them for
+  // premultiplied and divides by alpha on the way into a PNG.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   auto fail = [&](const std::string& why) {
     std::error_code ec;
     fs::remove(tmp, ec);

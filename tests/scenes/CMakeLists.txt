@@ -12,7 +12,7 @@ target_link_libraries(test_tangents PRIVATE tessera_render)
 # The scene renderer's views against independent expectations: analytic UV, llvmpipe's primitive
 # ids (when the GL reference is built), transforms, cameras, samplers, sRGB, normal mapping.
 tessera_test(test_render test_render.cpp)
-target_link_libraries(test_render PRIVATE tessera_render nlohmann_json::nlohmann_json)
+target_link_libraries(test_render PRIVATE tessera_render tessera_imagecompare nlohmann_json::nlohmann_json)
 if(TARGET tessera_glscene)
   target_link_libraries(test_render PRIVATE tessera_glscene)
   target_compile_definitions(test_render PRIVATE TESSERA_HAVE_GLREF=1)

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "temp_dir.h"
+#include "tessera/imagecompare/image.h"
 #include "tessera/raster/target.h"
 #include "tessera/scenes/render.h"
 #include "tessera/scenes/scene.h"
@@ -886,4 +887,22 @@ TEST(renderNormalMap, GeneratedTangentsOnNormalTangentTest) {
   const CellCheck good = checkCells(s, 2, 3, "NormalTangentTest, generated tangents");
   EXPECT_LT(good.worst, 0.02);
   EXPECT_GT(good.bestFlipped, 3 * good.worst);
+}
+
+TEST(renderOutput, PngKeepsStraightColourUnderPartialAlpha) {
+  // PNG stores straight (unassociated) colour: a pixel (200, 100, 50, 128) must come back as
+  // written, not divided by its alpha (found by the image-compare kit's own PNG test).
+  TempDir dir;
+  ColorTarget t(2, 1, Format::rgba8Unorm);
+  const uint8_t px[8] = {200, 100, 50, 128, 10, 20, 30, 255};
+  std::memcpy(t.data(), px, 8);
+  const std::string path = (dir.path / "alpha.png").string();
+  writeImage(t, path);
+  const tessera::Image back = tessera::loadImage(path);
+  ASSERT_EQ(back.width, 2);
+  ASSERT_EQ(back.channels, 4);
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_EQ(int(std::lround(back.at(0, 0, c) * 255.0f)), int(px[c])) << c;
+    EXPECT_EQ(int(std::lround(back.at(1, 0, c) * 255.0f)), int(px[4 + c])) << c;
+  }
 }
