@@ -44,9 +44,10 @@ glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, const glm::vec4&
   if (filter == Filter::nearest) {
     int32_t i = wrap(s.addressModeU, toTexelInt(std::floor(u)) + off.x, lv.width);
     int32_t j = wrap(s.addressModeV, toTexelInt(std::floor(v)) + off.y, lv.height);
-    const glm::vec4 c = (i < 0 || j < 0) ? border : decode(lv, i, j);
-    log.read(-1, i, j, 0, 1.0f, c, i < 0 || j < 0);
-    return c;
+    if constexpr (logs<Log>)
+      log.read(-1, i, j, 0, 1.0f, (i < 0 || j < 0) ? border : decode(lv, i, j), i < 0 || j < 0);
+    if (i < 0 || j < 0) return border;
+    return decode(lv, i, j);
   }
   // u - 0.5, snapped to subTexelPrecisionBits when that is on.
   const float up = linearCoord(s, u), vp = linearCoord(s, v);
@@ -63,10 +64,18 @@ glm::vec4 sampleLevelRef(const LevelView& lv, const Sampler& s, const glm::vec4&
   // Vulkan's weights: (1-a)(1-b), a(1-b), (1-a)b, ab; summed in pairs.
   const float w00 = (1.0f - a) * (1.0f - b), w10 = a * (1.0f - b);
   const float w01 = (1.0f - a) * b, w11 = a * b;
-  log.read(-1, iw0, jw0, 0, w00, c00, iw0 < 0 || jw0 < 0);
-  log.read(-1, iw1, jw0, 0, w10, c10, iw1 < 0 || jw0 < 0);
-  log.read(-1, iw0, jw1, 0, w01, c01, iw0 < 0 || jw1 < 0);
-  log.read(-1, iw1, jw1, 0, w11, c11, iw1 < 0 || jw1 < 0);
+  if constexpr (logs<Log>) {
+    log.read(-1, iw0, jw0, 0, w00, c00, iw0 < 0 || jw0 < 0);
+  }
+  if constexpr (logs<Log>) {
+    log.read(-1, iw1, jw0, 0, w10, c10, iw1 < 0 || jw0 < 0);
+  }
+  if constexpr (logs<Log>) {
+    log.read(-1, iw0, jw1, 0, w01, c01, iw0 < 0 || jw1 < 0);
+  }
+  if constexpr (logs<Log>) {
+    log.read(-1, iw1, jw1, 0, w11, c11, iw1 < 0 || jw1 < 0);
+  }
   glm::vec4 r;
   for (int ch = 0; ch < 4; ++ch)
     r[ch] = (w00 * c00[ch] + w10 * c10[ch]) + (w01 * c01[ch] + w11 * c11[ch]);
@@ -270,11 +279,10 @@ glm::vec<4, simd::qfloat> sample2DHinted(const Texture2D& tex, const Sampler& s,
   // result is kept only when it is exactly the computation sample2D would do (levels floor(d) and
   // floor(d) + 1 mixed by d - floor(d), as chooseLevels picks them); otherwise sample2D runs.
   const int q = tex.levels() - 1;
-  if (q >= 1 && !tActiveLookupTrace && s.mipmapMode == MipmapMode::linear &&
-      s.minFilter == Filter::linear && s.magFilter == Filter::linear &&
-      isByteFormat(tex.format()) && !tex.srgb() && tex.isPowerOfTwo() &&
-      s.addressModeU == AddressMode::repeat && s.addressModeV == AddressMode::repeat &&
-      gAvx2.load(std::memory_order_relaxed)) {
+  if (q >= 1 && s.mipmapMode == MipmapMode::linear && s.minFilter == Filter::linear &&
+      s.magFilter == Filter::linear && isByteFormat(tex.format()) && !tex.srgb() &&
+      tex.isPowerOfTwo() && s.addressModeU == AddressMode::repeat &&
+      s.addressModeV == AddressMode::repeat && gAvx2.load(std::memory_order_relaxed)) {
     const int fl = levelHint < 0 ? 0 : (levelHint > q - 1 ? q - 1 : levelHint);
     const float l0 = lambda[0];
     const float d = linearMipCoordinate(q, s, l0);
@@ -286,7 +294,9 @@ glm::vec<4, simd::qfloat> sample2DHinted(const Texture2D& tex, const Sampler& s,
     __m128 o[4];
     trilinearPotRepeatAvx2(tex.bytes(), levelOffset, width, height, shift, u.v, v.v, d - float(fl),
                            offset.x, offset.y, precisionBits(s.subTexelPrecisionBits), o);
-    if (float(fl) <= d && d < float(fl + 1) && all(lambda == simd::qfloat(l0))) [[likely]]
+    // A traced lookup goes through sample2D, whose reference kernel records it (same bits).
+    if (float(fl) <= d && d < float(fl + 1) && all(lambda == simd::qfloat(l0)) &&
+        !tActiveLookupTrace) [[likely]]
       return {simd::qfloat(o[0]), simd::qfloat(o[1]), simd::qfloat(o[2]), simd::qfloat(o[3])};
   }
   return sample2D(tex, s, u, v, lambda, offset);

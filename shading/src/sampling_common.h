@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include <glm/glm.hpp>
 
@@ -158,7 +159,9 @@ inline float linearCoord(const Sampler& s, float u) {
 // compiles to nothing; LookupRecord fills a TextureLookup from inside the filter, with the weights
 // the filter multiplies by.
 
-/// A level's texel log: read() is called for each texel with its weight within the level.
+/// A level's texel log: read() is called for each texel with its weight within the level. The
+/// kernels call it under `if constexpr (logs<Log>)`, so that the plain kernel's code is exactly
+/// what it was without a log (not merely equivalent after optimisation).
 struct NoTexelLog {
   void read(int, int32_t, int32_t, int32_t, float, const glm::vec4&, bool, bool = false) const {}
 };
@@ -180,6 +183,9 @@ struct TexelLog {
     lookup->texels.push_back(t);
   }
 };
+
+template <class Log>
+inline constexpr bool logs = !std::is_same_v<Log, NoTexelLog>;
 
 struct NoRecord {
   void choice(const LevelChoice&, float) const {}

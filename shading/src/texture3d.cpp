@@ -182,10 +182,11 @@ glm::vec4 sampleLevel3D(const LevelView& lv, const Sampler3D& s3, const glm::vec
     const int32_t i = wrap(s.addressModeU, toTexelInt(floor(u)) + off.x, lv.width);
     const int32_t j = wrap(s.addressModeV, toTexelInt(floor(v)) + off.y, lv.height);
     const int32_t k = wrap(s3.addressModeW, toTexelInt(floor(w)) + off.z, lv.depth);
-    const bool outside = i < 0 || j < 0 || k < 0;
-    const glm::vec4 c = outside ? border : decode(lv, i, j, k);
-    log.read(-1, i, j, k, 1.0f, c, outside);
-    return c;
+    if constexpr (logs<Log>)
+      log.read(-1, i, j, k, 1.0f, (i < 0 || j < 0 || k < 0) ? border : decode(lv, i, j, k),
+               i < 0 || j < 0 || k < 0);
+    if (i < 0 || j < 0 || k < 0) return border;
+    return decode(lv, i, j, k);
   }
   // u - 0.5 etc., snapped to subTexelPrecisionBits when that is on.
   const float up = linearCoord(s, u), vp = linearCoord(s, v), wp = linearCoord(s, w);
@@ -207,7 +208,9 @@ glm::vec4 sampleLevel3D(const LevelView& lv, const Sampler3D& s3, const glm::vec
     const int32_t i = is[di], j = js[dj], k = ks[dk];
     c[n] = (i < 0 || j < 0 || k < 0) ? border : decode(lv, i, j, k);
     wt[n] = (wa[di] * wb[dj]) * wg[dk];
-    log.read(-1, i, j, k, wt[n], c[n], i < 0 || j < 0 || k < 0);
+    if constexpr (logs<Log>) {
+      log.read(-1, i, j, k, wt[n], c[n], i < 0 || j < 0 || k < 0);
+    }
   }
   glm::vec4 r;
   for (int ch = 0; ch < 4; ++ch) {

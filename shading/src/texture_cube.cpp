@@ -288,17 +288,16 @@ glm::vec4 sampleFaceLevel(const TextureCube& tex, const CubeSampler& cs, int fac
     if (!cs.seamless) {
       const int32_t i = wrap(sm.addressModeU, toTexelInt(floor(u)), n);
       const int32_t j = wrap(sm.addressModeV, toTexelInt(floor(v)), n);
-      const glm::vec4 c = (i < 0 || j < 0) ? border : decode(lv, i, j);
-      log.read(face, i, j, 0, 1.0f, c, i < 0 || j < 0);
-      return c;
+      if constexpr (logs<Log>)
+        log.read(face, i, j, 0, 1.0f, (i < 0 || j < 0) ? border : decode(lv, i, j), i < 0 || j < 0);
+      return (i < 0 || j < 0) ? border : decode(lv, i, j);
     }
     // Nearest filtering within a level clamps to the edge (the spec).
     int32_t i = toTexelInt(floor(u)), j = toTexelInt(floor(v));
     i = i < 0 ? 0 : (i >= n ? n - 1 : i);
     j = j < 0 ? 0 : (j >= n ? n - 1 : j);
-    const glm::vec4 c = decode(lv, i, j);
-    log.read(face, i, j, 0, 1.0f, c, false);
-    return c;
+    if constexpr (logs<Log>) log.read(face, i, j, 0, 1.0f, decode(lv, i, j), false);
+    return decode(lv, i, j);
   }
   const float up = linearCoord(sm, u), vp = linearCoord(sm, v);  // subTexelPrecisionBits
   const float fu = floor(up), fv = floor(vp);
@@ -306,8 +305,8 @@ glm::vec4 sampleFaceLevel(const TextureCube& tex, const CubeSampler& cs, int fac
   const int32_t i0 = toTexelInt(fu), j0 = toTexelInt(fv);
   glm::vec4 c[4];  // (i0, j0), (i0 + 1, j0), (i0, j0 + 1), (i0 + 1, j0 + 1)
   // Where each was read (for the trace): face, i, j; face -1 with i = -1: the border colour.
-  int rf[4];
-  int32_t ri[4], rj[4];
+  [[maybe_unused]] int rf[4];
+  [[maybe_unused]] int32_t ri[4], rj[4];
   if (!cs.seamless) {
     const int32_t iw0 = wrap(sm.addressModeU, i0, n), iw1 = wrap(sm.addressModeU, i0 + 1, n);
     const int32_t jw0 = wrap(sm.addressModeV, j0, n), jw1 = wrap(sm.addressModeV, j0 + 1, n);
@@ -346,11 +345,13 @@ glm::vec4 sampleFaceLevel(const TextureCube& tex, const CubeSampler& cs, int fac
   }
   const float w00 = (1.0f - a) * (1.0f - b), w10 = a * (1.0f - b);
   const float w01 = (1.0f - a) * b, w11 = a * b;
-  const float w[4] = {w00, w10, w01, w11};
-  for (int k = 0; k < 4; ++k) {
-    const bool border = !cs.seamless && (ri[k] < 0 || rj[k] < 0);
-    const bool corner = cs.seamless && (ri[k] < 0 || ri[k] >= n) && (rj[k] < 0 || rj[k] >= n);
-    log.read(rf[k], ri[k], rj[k], 0, w[k], c[k], border, corner);
+  if constexpr (logs<Log>) {
+    const float w[4] = {w00, w10, w01, w11};
+    for (int k = 0; k < 4; ++k) {
+      const bool border = !cs.seamless && (ri[k] < 0 || rj[k] < 0);
+      const bool corner = cs.seamless && (ri[k] < 0 || ri[k] >= n) && (rj[k] < 0 || rj[k] >= n);
+      log.read(rf[k], ri[k], rj[k], 0, w[k], c[k], border, corner);
+    }
   }
   glm::vec4 r;
   for (int ch = 0; ch < 4; ++ch)

@@ -371,12 +371,24 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
   return stats;
 }
 
+namespace detail {
+// The traced draw, out of line and marked cold: a renderer that can trace instantiates both
+// draws, and the traced one must not take the untraced one's share of the compiler's inlining.
+template <class VS, class FS, class Tess>
+[[gnu::cold, gnu::noinline]] DrawStats drawTracedCold(const DrawCall& call, const Framebuffer& fb,
+                                                     const VS& vs, const FS& fs,
+                                                     PixelTrace& trace, const Tess& tess) {
+  return draw(call, fb, vs, fs, tess, &trace);
+}
+}  // namespace detail
+
 /// draw() recording into `trace` when one is given, else the untraced draw: for renderers that
 /// trace on request (both are instantiated).
 template <class VS, class FS, class Tess = NoTessellation>
 DrawStats drawTraceable(const DrawCall& call, const Framebuffer& fb, const VS& vs, const FS& fs,
                         PixelTrace* trace, const Tess& tess = {}) {
-  if (trace) return draw(call, fb, vs, fs, tess, trace);
+  if (trace) [[unlikely]]
+    return detail::drawTracedCold(call, fb, vs, fs, *trace, tess);
   return draw(call, fb, vs, fs, tess);
 }
 

@@ -199,7 +199,9 @@ class QuadShader {
       frag.gl_HelperInvocation = !B::fromBits(mask);
     }
     // The traced pixel's lane records its texture lookups while the functor runs (lookup_trace.h).
-    [[maybe_unused]] LookupTrace lookups;
+    // (An empty struct without a trace: nothing is constructed per quad.)
+    struct NoLookups {};
+    [[maybe_unused]] std::conditional_t<Trace::enabled, LookupTrace, NoLookups> lookups;
     [[maybe_unused]] const int tracedLane = Trace::enabled ? traceLane(qx, qy) : -1;
     if constexpr (Trace::enabled) {
       if (tracedLane >= 0) {
