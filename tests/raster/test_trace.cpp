@@ -362,3 +362,33 @@ TEST(PixelHistory, CubeLookupsNameTheFace) {
   for (int c = 0; c < 4; ++c) EXPECT_NEAR(sum[c], l.result[c], 1e-5f) << c;
   EXPECT_EQ(l.result, trace.fragments[0].color);
 }
+
+TEST(PixelHistory, BarycentricsAreThePixelCentresInTheTriangle) {
+  // A triangle with w = 1 everywhere: the perspective and screen barycentrics agree and are the
+  // pixel centre's (hand-computed). Vertices at window (0, 0), (64, 0), (0, 64), so at pixel
+  // (10, 20) the centre (10.5, 20.5) has b1 = 10.5 / 64, b2 = 20.5 / 64. With w doubled at
+  // vertex 1 the perspective-correct ones move: b_k is proportional to l_k / w_k.
+  ColorTarget color(kW, kH, Format::rgba8Unorm);
+  std::vector<TestVertex> v = {{windowToClip(0, 0, kW, kH), glm::vec4(1.0f)},
+                               {windowToClip(64, 0, kW, kH), glm::vec4(1.0f)},
+                               {windowToClip(0, 64, kW, kH), glm::vec4(1.0f)}};
+  PixelTrace trace = traceAt(10, 20);
+  drawTraced(callFor(v, PipelineState{}), Framebuffer{&color, nullptr}, PassVS{v.data()}, ColorFS{},
+             trace);
+  ASSERT_EQ(trace.fragments.size(), 1u);
+  const FragmentRecord& f = trace.fragments[0];
+  EXPECT_NEAR(f.barycentric.y, 10.5f / 64.0f, 1e-6f);
+  EXPECT_NEAR(f.barycentric.z, 20.5f / 64.0f, 1e-6f);
+  EXPECT_NEAR(f.barycentric.x, 1.0f - 31.0f / 64.0f, 1e-6f);
+  EXPECT_NEAR(f.screenBarycentric.y, 10.5f / 64.0f, 1e-6f);
+
+  v[1].position = windowToClip(64, 0, kW, kH, 0.5f, 2.0f);  // the same window point, w = 2
+  PixelTrace persp = traceAt(10, 20);
+  drawTraced(callFor(v, PipelineState{}), Framebuffer{&color, nullptr}, PassVS{v.data()}, ColorFS{},
+             persp);
+  ASSERT_EQ(persp.fragments.size(), 1u);
+  const glm::vec3 s = persp.fragments[0].screenBarycentric;
+  const float d = s.x + s.y / 2.0f + s.z;
+  EXPECT_NEAR(persp.fragments[0].barycentric.y, s.y / 2.0f / d, 1e-6f);
+  EXPECT_NEAR(persp.fragments[0].barycentric.z, s.z / d, 1e-6f);
+}

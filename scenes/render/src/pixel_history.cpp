@@ -104,6 +104,9 @@ void fragmentText(std::string& out, const FragmentRecord& f) {
   out += format("    %s: primitive %u (%s), lane %d of the quad at window (%d, %d), coverage %s\n",
                 outcomeName(o), f.primitiveId, f.frontFacing ? "front-facing" : "back-facing",
                 f.lane, f.quadX, f.quadY, laneMaskText(f.coverageMask).c_str());
+  out += format("      barycentrics (%.6g, %.6g, %.6g), in screen space (%.6g, %.6g, %.6g)\n",
+                f.barycentric.x, f.barycentric.y, f.barycentric.z, f.screenBarycentric.x,
+                f.screenBarycentric.y, f.screenBarycentric.z);
   if (f.helper) {
     out +=
         "      (not covered here, or not this fragment's to write: the functor ran for its "
@@ -183,6 +186,8 @@ nlohmann::ordered_json fragmentJson(const FragmentRecord& f) {
   j["window_quad"] = {f.quadX, f.quadY};
   j["lane"] = f.lane;
   j["coverage"] = f.coverageMask;
+  j["barycentric"] = {f.barycentric.x, f.barycentric.y, f.barycentric.z};
+  j["screen_barycentric"] = {f.screenBarycentric.x, f.screenBarycentric.y, f.screenBarycentric.z};
   j["depth"] = f.depth;
   j["depth_tested"] = f.depthTested;
   if (f.depthTested) {

@@ -469,6 +469,15 @@ class QuadShader {
     r.quadY = qy;
     r.lane = lane;
     r.coverageMask = covered;
+    // The barycentrics as shade() computes them: screen-space l1, l2 at the lane's pixel centre,
+    // then perspective-correct by 1/w.
+    T l1, l2;
+    barycentricsAndDepth(t, qx, qy, l1, l2);
+    const T q = T(t.q0) + l1 * T(t.q1 - t.q0) + l2 * T(t.q2 - t.q0);
+    const T rq = T(1.0f) / q;
+    const float p1 = (l1 * T(t.q1) * rq)[lane], p2 = (l2 * T(t.q2) * rq)[lane];
+    r.barycentric = glm::vec3(1.0f - p1 - p2, p1, p2);
+    r.screenBarycentric = glm::vec3(1.0f - l1[lane] - l2[lane], l1[lane], l2[lane]);
     return r;
   }
 

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
 #include "tessera/shading/lookup_trace.h"
@@ -30,8 +31,11 @@ struct FragmentRecord {
   int32_t quadX = 0, quadY = 0;
   int lane = 0;               // 0..3, see lanes.h
   unsigned coverageMask = 0;  // covered lanes of the quad (the others were helper lanes)
-  float depth = 0.0f;         // the fragment's depth (after gl_FragDepth, if written)
-  float storedDepth = 0.0f;   // the depth buffer's value it was tested against
+  /// Barycentrics of the pixel centre in the set-up (possibly clipped) triangle: perspective-
+  /// correct (what interpolates the varyings) and in screen space; (b0, b1, b2), sum 1.
+  glm::vec3 barycentric{0.0f}, screenBarycentric{0.0f};
+  float depth = 0.0f;        // the fragment's depth (after gl_FragDepth, if written)
+  float storedDepth = 0.0f;  // the depth buffer's value it was tested against
   bool depthTested = false;
   bool earlyDepth = false;  // tested before the fragment functor ran
   bool depthPassed = true;  // true when there was no depth test
