@@ -926,15 +926,17 @@ int runCompare(const std::vector<std::string>& args) {
   }
   // The files first: a report that names them says they exist.
   if (!diffOut.empty()) saveImage(heatMap(c.tessera, c.gl, threshold), diffOut);
-  if (!tesseraOut.empty()) writeOutput(outputImage(c.target, o), tesseraOut);
+  if (!tesseraOut.empty()) writeOutput(outputImage(c.target, o), tesseraOut);  // o.out is it
   if (!glOut.empty()) {
     if (c.gl.eightBit || lowerExtension(glOut) != ".png") {
       saveImage(c.gl, glOut);
     } else {
       // A float frame as PNG: as tessera writes its own (sRGB-encoded, after exposure).
       ColorTarget t(c.gl.width, c.gl.height, Format::rgba32Float);
-      std::memcpy(t.data(), c.gl.pixels.data(), t.sizeBytes());
-      writeOutput(outputImage(t, o), glOut);
+      std::memcpy(t.data(), c.gl.pixels.data(), c.gl.pixels.size() * sizeof(float));
+      Options asGl = o;
+      asGl.out = glOut;
+      writeOutput(outputImage(t, asGl), glOut);
     }
   }
   const std::string what = o.settings.view == scene::View::shaded

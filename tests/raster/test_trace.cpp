@@ -392,3 +392,36 @@ TEST(PixelHistory, BarycentricsAreThePixelCentresInTheTriangle) {
   EXPECT_NEAR(persp.fragments[0].barycentric.y, s.y / 2.0f / d, 1e-6f);
   EXPECT_NEAR(persp.fragments[0].barycentric.z, s.z / d, 1e-6f);
 }
+
+namespace {
+// ColorFS declared impure: no hidden-surface removal, every fragment shaded in order.
+struct ImpureColorFS : ColorFS {
+  static constexpr bool sideEffects = true;
+};
+}  // namespace
+
+TEST(PixelHistory, DepthOnlyDrawsTellTheSameHistoryWithAndWithoutHiddenSurfaceRemoval) {
+  // No colour target: hidden-surface removal writes depth without running the functor at all;
+  // an impure functor is run for each fragment. The history must be the same either way.
+  DepthTarget depth(kW, kH);
+  PipelineState st;
+  st.depth = {true, true, CompareOp::less};
+  std::vector<TestVertex> v = screenTriangle(0.75f, glm::vec4(0.5f));
+  for (const auto& t : {screenTriangle(0.25f, glm::vec4(1.0f)), screenTriangle(0.5f, glm::vec4(1.0f))})
+    v.insert(v.end(), t.begin(), t.end());
+  std::vector<FragmentRecord::Outcome> outcomes[2];
+  for (int impure = 0; impure < 2; ++impure) {
+    depth.clear(1.0f);
+    PixelTrace trace = traceAt(7, 7);
+    if (impure)
+      drawTraced(callFor(v, st), Framebuffer{nullptr, &depth}, PassVS{v.data()}, ImpureColorFS{},
+                 trace);
+    else
+      drawTraced(callFor(v, st), Framebuffer{nullptr, &depth}, PassVS{v.data()}, ColorFS{}, trace);
+    for (const FragmentRecord& f : trace.fragments) outcomes[impure].push_back(f.outcome());
+  }
+  using O = FragmentRecord::Outcome;
+  const std::vector<O> expected = {O::depthOnly, O::depthOnly, O::depthFailed};
+  EXPECT_EQ(outcomes[0], expected);
+  EXPECT_EQ(outcomes[1], expected);
+}

@@ -46,7 +46,7 @@ TEST(PixelHistoryScenes, TracedFramesWriteTheSameBytes) {
   const std::string height = kSource + "/scenes/generated/cobblestones.png";
   std::vector<Case> cases;
   for (View v : {View::basecolor, View::uv, View::normal, View::depth, View::primitive, View::lod,
-                 View::overdraw})
+                 View::overdraw, View::wireframe})
     cases.push_back({box, v, "lit", {}, ""});
   cases.push_back({box, View::shaded, "lit", {}, ""});
   cases.push_back({box, View::shaded, "lit", {}, env});
@@ -54,6 +54,8 @@ TEST(PixelHistoryScenes, TracedFramesWriteTheSameBytes) {
   cases.push_back({mirror, View::shaded, "normalmap", {}, ""});
   cases.push_back({mirror, View::shaded, "emnm", {}, env});
   cases.push_back({sphere, View::shaded, "relief", {{"height", height}, {"depth", "0.04"}}, ""});
+  cases.push_back(
+      {sphere, View::shaded, "sphere-trace", {{"height", height}, {"depth", "0.04"}}, ""});
   for (const Case& c : cases) {
     SCOPED_TRACE(caseName(c) + " on " + c.model);
     const Scene scene = loadGltf(c.model);
@@ -86,16 +88,30 @@ TEST(PixelHistoryScenes, TracedFramesWriteTheSameBytes) {
     renderer.render(b, db, {}, &trace);
     EXPECT_TRUE(std::equal(a.data(), a.data() + a.sizeBytes(), b.data()));
     EXPECT_TRUE(std::equal(da.data(), da.data() + 96 * 72, db.data()));
-    EXPECT_TRUE(trace.untracedDraws.empty());
+    // Everything is traced but the wireframe's edge overlay, which the history names.
+    EXPECT_EQ(trace.untracedDraws.size(), c.view == View::wireframe ? 1u : 0u);
     // The last fragment written at the pixel made its final value.
     const FragmentRecord* last = nullptr;
     for (const FragmentRecord& f : trace.fragments)
       if (f.written) last = &f;
     ASSERT_NE(last, nullptr);
-    EXPECT_EQ(last->colorAfter, b.read(px, py));
+    if (c.view != View::wireframe) EXPECT_EQ(last->colorAfter, b.read(px, py));
     EXPECT_FALSE(last->varyings.empty());
     EXPECT_EQ(last->ddx.size(), last->varyings.size());
     if (c.view == View::shaded || c.view == View::basecolor) EXPECT_FALSE(last->lookups.empty());
+    if (c.technique == "sphere-trace") {
+      // Its distance volume is read by 3D lookups: their weights are the trilinear filter's.
+      size_t volumes = 0;
+      for (const TextureLookup& l : last->lookups) {
+        if (l.kind != TextureLookup::Kind::texture3D) continue;
+        ++volumes;
+        float total = 0.0f;
+        for (const TexelRead& t : l.texels) total += t.weight;
+        EXPECT_NEAR(total, 1.0f, 1e-5f);
+        EXPECT_EQ(l.texels.size(), 8u);
+      }
+      EXPECT_GT(volumes, 0u);
+    }
   }
 }
 
@@ -138,6 +154,7 @@ TEST(PixelHistoryScenes, TextAndJsonTellTheSameHistory) {
     ++written;
     const nlohmann::json after = e["color_after"];
     EXPECT_EQ(after[0].get<float>(), frame.finalColor.x);
+    ASSERT_FALSE(e["texture_lookups"].empty());
     float total = 0.0f;
     for (const nlohmann::json& t : e["texture_lookups"][0]["texels"])
       total += t["weight"].get<float>();

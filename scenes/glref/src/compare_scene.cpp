@@ -17,6 +17,14 @@ SceneComparison compareScene(const scene::Scene& scene, const scene::RenderSetti
     throw NotComparable(
         "--subdivide and --displace: the GL reference draws the scene's own triangles, without a "
         "tessellation stage");
+  if (settings.view == scene::View::uv || settings.view == scene::View::depth) {
+    const techniques::Technique* t = techniques::findTechnique(settings.technique);
+    if (t && t->detailViews)
+      throw NotComparable("--view " + std::string(scene::viewName(settings.view)) +
+                          " with technique " + settings.technique +
+                          ": the technique draws this view itself (the point it shades), which "
+                          "the GL reference does not; compare its shaded frame instead");
+  }
   if (settings.view == scene::View::shaded) {
     const techniques::Technique* t = techniques::findTechnique(settings.technique);
     if (t && t->glsl.empty())
@@ -28,7 +36,11 @@ SceneComparison compareScene(const scene::Scene& scene, const scene::RenderSetti
   std::unique_ptr<Context> gl =
       glDevice < 0 ? Context::create(&why) : Context::create(glDevice, &why);
   if (!gl) {
-    if (glDevice >= 0) throw NotComparable("--gl-device " + std::to_string(glDevice) + ": " + why);
+    // No such device is a bad argument; a device that exists but gives no context is a failure.
+    if (glDevice >= 0 && why.rfind("no EGL device", 0) == 0)
+      throw NotComparable("--gl-device " + std::to_string(glDevice) + ": " + why);
+    if (glDevice >= 0)
+      throw std::runtime_error("--gl-device " + std::to_string(glDevice) + ": " + why);
     throw std::runtime_error("no OpenGL context for the reference: " + why);
   }
   SceneComparison r;

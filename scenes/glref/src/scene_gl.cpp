@@ -241,6 +241,7 @@ struct SceneGL::Shaded {
     std::vector<unsigned> extra;        // bindings.textures, uploaded (3D ones by raw GL)
   };
   std::vector<unsigned> volumes;  // 3D textures (raw GL names), deleted with the scene
+  std::map<const Texture3D*, unsigned> volumeOf;  // each uploaded once
   std::vector<Draw> draws;
   size_t opaqueDraws = 0;
   std::map<std::pair<const Texture2D*, int>, unsigned> textures;
@@ -534,8 +535,12 @@ void SceneGL::initShaded(Context& gl, const scene::Scene& sc) {
     d.state = drawState(*pd.state);
     for (const techniques::GlslBindings::Texture& t : bindings.textures) {
       if (t.texture3D) {
-        d.extra.push_back(uploadVolume(gl, *t.texture3D));
-        L.volumes.push_back(d.extra.back());
+        auto [it, made] = L.volumeOf.try_emplace(t.texture3D, 0u);
+        if (made) {
+          it->second = uploadVolume(gl, *t.texture3D);
+          L.volumes.push_back(it->second);
+        }
+        d.extra.push_back(it->second);
         continue;
       }
       Sampler smp;

@@ -57,6 +57,8 @@ CompareResult compareImages(const Image& actual, const Image& expected, const Th
   r.height = actual.height;
   r.channels = actual.channels;
   r.pixels = uint64_t(r.width) * uint64_t(r.height);
+  // No more worst pixels than pixels: also keeps 4 * worstCount + 64 below from overflowing.
+  worstCount = size_t(std::min<uint64_t>(worstCount, r.pixels));
   r.maxDifference.assign(size_t(r.channels), 0.0);
   const detail::PixelTest test(actual, expected, threshold);
   const size_t channels = size_t(r.channels);

@@ -12,12 +12,16 @@ namespace {
 
 std::string format(const char* f, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* f, ...) {
-  char buf[512];
-  va_list a;
+  va_list a, b;
   va_start(a, f);
-  std::vsnprintf(buf, sizeof buf, f, a);
+  va_copy(b, a);
+  const int n = std::vsnprintf(nullptr, 0, f, a);
   va_end(a);
-  return buf;
+  std::string s(size_t(n > 0 ? n : 0) + 1, '\0');
+  std::vsnprintf(s.data(), s.size(), f, b);
+  va_end(b);
+  s.pop_back();  // the terminator vsnprintf wrote
+  return s;
 }
 
 std::string vec4Text(const glm::vec4& v) {
@@ -119,7 +123,10 @@ void fragmentText(std::string& out, const FragmentRecord& f) {
     out += format("      depth %.9g (no depth test)\n", f.depth);
   }
   if (!f.shaded) {
-    if (o == FragmentRecord::Outcome::occluded)
+    if (o == FragmentRecord::Outcome::depthOnly)
+      out += "      not shaded: the draw has no colour target (hidden-surface removal wrote the "
+             "depth without running the functor)\n";
+    else if (o == FragmentRecord::Outcome::occluded)
       out +=
           "      not shaded: a later fragment of this draw covered it (hidden-surface "
           "removal)\n";
@@ -270,10 +277,8 @@ std::string pixelHistoryText(const PixelTrace& trace, const PixelHistoryFrame& f
       trace.fragments.size(), fragments, trace.helpers.size(), trace.missed.size());
   out += "final colour " + vec4Text(frame.finalColor) + "\n";
   for (uint32_t d : trace.untracedDraws)
-    out += format(
-        "note: draw %u was made by a technique that does not trace; its fragments are "
-        "missing\n",
-        d);
+    out += format("note: draw %u (%s) was not traced: its fragments are missing\n", d,
+                  label(frame, d).c_str());
   uint32_t current = ~0u;
   for (const Entry& e : all) {
     if (e.drawIndex != current) {

@@ -729,6 +729,7 @@ std::vector<std::string> SceneRenderer::drawLabels() const {
   }
   if (m.program && m.program->hasBackground() && m.opaqueDraws == m.order.size())
     r.push_back("background");
+  if (m.settings.view == View::wireframe) r.push_back("wireframe overlay (the edges, untraced)");
   return r;
 }
 
@@ -838,6 +839,11 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth, const Pr
     }
     total += s;
     if (progress) progress(++done, steps);
+  }
+  if (view == View::wireframe && trace) {
+    // The edges are drawn by wireframe.h's line rasterizer, not through draw(): said, not traced.
+    if (background && m.opaqueDraws == m.order.size()) ++drawIndex;
+    trace->untracedDraws.push_back(drawIndex);
   }
   if (view == View::wireframe)
     for (const WireframeMesh& w : wires)

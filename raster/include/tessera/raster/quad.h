@@ -439,7 +439,7 @@ class QuadShader {
     r.depthTested = depthTest;
     r.earlyDepth = depthTest;
     r.depthPassed = (pass >> lane) & 1u;
-    if (r.depthPassed) {
+    if (r.depthPassed && tv_.color) {  // (a depth-only draw has no pass 2: nothing is shaded)
       // The previous owner of the pixel will not be shaded after all.
       for (FragmentRecord& f : trace_->fragments) f.pendingWinner = false;
       r.pendingWinner = true;
@@ -469,6 +469,7 @@ class QuadShader {
     r.quadY = qy;
     r.lane = lane;
     r.coverageMask = covered;
+    r.colorTarget = tv_.color != nullptr;
     // The barycentrics as shade() computes them: screen-space l1, l2 at the lane's pixel centre,
     // then perspective-correct by 1/w.
     T l1, l2;

@@ -42,6 +42,7 @@ struct FragmentRecord {
   bool shaded = false;      // the fragment functor ran (false: rejected by early depth)
   bool discarded = false;
   bool written = false;  // reached the colour target
+  bool colorTarget = true;  // the draw had one (false: a depth-only draw)
   bool blended = false;  // written through blending (colorBefore was an input)
   /// A helper lane: the functor ran at this pixel, uncovered (or not this fragment's to write),
   /// for its quad's derivatives; the output was not used (PixelTrace::helpers).
@@ -64,6 +65,7 @@ struct FragmentRecord {
     if (helper) return Outcome::helper;
     if (discarded) return Outcome::discarded;
     if (depthTested && !depthPassed) return Outcome::depthFailed;
+    if (!colorTarget) return Outcome::depthOnly;  // shaded or not, nothing else happens to it
     if (!shaded) return Outcome::occluded;  // passed, then hidden before shading (HSR)
     if (!written) return Outcome::depthOnly;
     return blended ? Outcome::blended : Outcome::written;
