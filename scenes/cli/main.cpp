@@ -66,6 +66,7 @@ struct SceneFileError : std::runtime_error {
 
 const char* kUsage = R"(usage: tessera render SCENE [options]
        tessera compare SCENE [options] [--tol N] [--min-match F] [--gl-device N] [-o DIFF.png]
+                       [--save-tessera PATH] [--save-gl PATH] [--worst N] [--json]
        tessera defaults [--out DIR] [--scenes DIR] [--threads N] [--quiet]
        tessera techniques [NAME] [--glsl]
        tessera bake normal|horizon|cone|relaxed-cone|distance HEIGHT -o OUT [options]
@@ -77,7 +78,8 @@ options below (see docs/scenes.md); options on the command line override the sce
 `compare` renders SCENE with tessera and with OpenGL (Mesa llvmpipe through EGL; --gl-device N
 an EGL device instead) in the GL convention, with the same geometry, camera and texels, and
 reports how many pixels are identical and within --tol (1/255 steps for 8-bit views, absolute
-for float ones), the largest difference and the worst pixels ((0, 0) top-left); -o writes a
+for float ones), the largest difference and the --worst N pixels (default 10; (0, 0) top-left);
+-o writes a
 heat map, --save-tessera and --save-gl the two frames, --json the report as JSON. Exit 0 when
 at least --min-match (0..1, default 1) of the pixels lie within --tol (default 0), else 3.
 `defaults` renders every scene file of the built-in default set into DIR (default: out).
