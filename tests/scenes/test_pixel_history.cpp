@@ -95,10 +95,14 @@ TEST(PixelHistoryScenes, TracedFramesWriteTheSameBytes) {
     for (const FragmentRecord& f : trace.fragments)
       if (f.written) last = &f;
     ASSERT_NE(last, nullptr);
-    if (c.view != View::wireframe) EXPECT_EQ(last->colorAfter, b.read(px, py));
+    if (c.view != View::wireframe) {
+      EXPECT_EQ(last->colorAfter, b.read(px, py));
+    }
     EXPECT_FALSE(last->varyings.empty());
     EXPECT_EQ(last->ddx.size(), last->varyings.size());
-    if (c.view == View::shaded || c.view == View::basecolor) EXPECT_FALSE(last->lookups.empty());
+    if (c.view == View::shaded || c.view == View::basecolor) {
+      EXPECT_FALSE(last->lookups.empty());
+    }
     if (c.technique == "sphere-trace") {
       // Its distance volume is read by 3D lookups: their weights are the trilinear filter's.
       size_t volumes = 0;

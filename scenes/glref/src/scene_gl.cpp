@@ -353,7 +353,8 @@ SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSetting
     md.vertices = v.data();
     md.vertexBytes = v.size() * sizeof(float);
     md.strideBytes = 9 * sizeof(float);
-    md.attributes = {{0, 3, 0}, {1, 2, 3 * sizeof(float)}, {2, 4, 5 * sizeof(float)}};
+    md.attributes =
+        std::vector<Attribute>{{0, 3, 0}, {1, 2, 3 * sizeof(float)}, {2, 4, 5 * sizeof(float)}};
     md.indices = p.indices.data();
     md.indexCount = p.indices.size();
     Impl::Draw d;
@@ -476,7 +477,7 @@ void SceneGL::initShaded(Context& gl, const scene::Scene& sc) {
     md.vertices = dummy;
     md.vertexBytes = sizeof dummy;
     md.strideBytes = sizeof(float);
-    md.attributes = {{0, 1, 0}};
+    md.attributes = std::vector<Attribute>{{0, 1, 0}};
     md.vertexCount = 3;
     L.backgroundMesh = gl.mesh(md);
     m.meshes.push_back(L.backgroundMesh);
@@ -510,12 +511,12 @@ void SceneGL::initShaded(Context& gl, const scene::Scene& sc) {
     md.vertices = data.data();
     md.vertexBytes = data.size() * sizeof(float);
     md.strideBytes = stride * sizeof(float);
-    md.attributes = {{0, 3, 0},
-                     {1, 3, 3 * sizeof(float)},
-                     {2, 4, 6 * sizeof(float)},
-                     {3, 2, 10 * sizeof(float)},
-                     {4, 2, 12 * sizeof(float)},
-                     {5, 4, 14 * sizeof(float)}};
+    md.attributes = std::vector<Attribute>{{0, 3, 0},
+                                           {1, 3, 3 * sizeof(float)},
+                                           {2, 4, 6 * sizeof(float)},
+                                           {3, 2, 10 * sizeof(float)},
+                                           {4, 2, 12 * sizeof(float)},
+                                           {5, 4, 14 * sizeof(float)}};
     if (dp) {
       md.attributes.push_back({6, 3, 18 * sizeof(float)});
       md.attributes.push_back({7, 3, 21 * sizeof(float)});
@@ -585,7 +586,8 @@ void SceneGL::initPrepared(Context& gl, const scene::Scene& sc) {
     md.vertices = data.data();
     md.vertexBytes = data.size() * sizeof(float);
     md.strideBytes = 8 * sizeof(float);
-    md.attributes = {{0, 3, 0}, {1, 3, 3 * sizeof(float)}, {2, 2, 6 * sizeof(float)}};
+    md.attributes =
+        std::vector<Attribute>{{0, 3, 0}, {1, 3, 3 * sizeof(float)}, {2, 2, 6 * sizeof(float)}};
     md.indices = pd.indices.data();
     md.indexCount = pd.indices.size();
     Prepared::Draw d{&s, gl.mesh(md), 0, drawState(*pd.state)};
