@@ -475,6 +475,21 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
+/// An image path to be written: a known extension (else a UsageError), in a folder that exists
+/// and not a folder itself (else a failure to write, not a malformed argument). Checked before
+/// the (possibly long) load and render.
+void checkImageOutput(const std::string& flag, const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext != ".png" && ext != ".exr" && ext != ".hdr")
+    throw UsageError(flag + " " + path + ": unsupported extension '" + ext +
+                     "' (use .png, .exr or .hdr)");
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent))
+    throw std::runtime_error(path + ": cannot write: the folder " + parent.string() +
+                             " does not exist");
+  if (fs::is_directory(path)) throw std::runtime_error(path + ": cannot write: it is a folder");
+}
+
 /// `tessera render` arguments. A scene file (.json) contributes its settings first, so that the
 /// options on the command line override them.
 Options parseRender(const std::vector<std::string>& args) {
@@ -522,17 +537,7 @@ Options parseRender(const std::vector<std::string>& args) {
     o.out =
         !o.sceneFileOutput.empty() ? o.sceneFileOutput : fs::path(o.input).stem().string() + ".png";
   }
-  const std::string ext = lowerExtension(o.out);
-  if (ext != ".png" && ext != ".exr" && ext != ".hdr")
-    throw UsageError("--out " + o.out + ": unsupported extension '" + ext +
-                     "' (use .png, .exr or .hdr)");
-  // Checked before the (possibly long) load and render. A missing folder is a failure to write,
-  // not a malformed argument.
-  const fs::path parent = fs::path(o.out).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent))
-    throw std::runtime_error(o.out + ": cannot write: the folder " + parent.string() +
-                             " does not exist");
-  if (fs::is_directory(o.out)) throw std::runtime_error(o.out + ": cannot write: it is a folder");
+  checkImageOutput("--out", o.out);
   return o;
 }
 
@@ -887,16 +892,8 @@ int runCompare(const std::vector<std::string>& args) {
       renderArgs.push_back(a);
     }
   }
-  for (const std::string* p : {&diffOut, &tesseraOut, &glOut}) {
-    if (p->empty()) continue;
-    const std::string ext = lowerExtension(*p);
-    if (ext != ".png" && ext != ".exr" && ext != ".hdr")
-      throw UsageError(*p + ": unsupported extension '" + ext + "' (use .png, .exr or .hdr)");
-    const fs::path parent = fs::path(*p).parent_path();
-    if (!parent.empty() && !fs::is_directory(parent))
-      throw std::runtime_error(*p + ": cannot write: the folder " + parent.string() +
-                               " does not exist");
-  }
+  if (!diffOut.empty()) checkImageOutput("-o", diffOut);
+  if (!glOut.empty()) checkImageOutput("--save-gl", glOut);  // --save-tessera: by parseRender
   if (!conventionGiven) {
     renderArgs.push_back("--convention");
     renderArgs.push_back("gl");

@@ -30,6 +30,6 @@ endif()
 # (docs/surface-detail.md).
 if(TARGET tessera_glref)
   add_executable(bench_surface_detail bench_surface_detail.cpp)
-  target_link_libraries(bench_surface_detail PRIVATE tessera_techniques tessera_glref TBB::tbb)
+  target_link_libraries(bench_surface_detail PRIVATE tessera_techniques tessera_glscene TBB::tbb)
   target_compile_definitions(bench_surface_detail PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -12,61 +12,24 @@
 #include <string>
 #include <vector>
 
+#include "scenes/cli_runner.h"
 #include "scenes/temp_dir.h"
 #include "tessera/imagecompare/compare.h"
 #include "tessera/imagecompare/heat_map.h"
 #include "tessera/imagecompare/image.h"
 
 using tessera::Image;
+using tessera::test::quote;
+using tessera::test::readText;
+using tessera::test::Result;
 using tessera::test::TempDir;
 
 namespace {
 
-std::string quote(const std::string& s) {
-  std::string r = "'";
-  for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return r + "'";
-}
-
-std::string readText(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-/// Runs `tessera diff ARGS` for each argument list, all at once (a process start costs about
-/// 0.4 s of loading libraries), with stdout and stderr in files.
-std::vector<Result> runDiffs(const std::vector<std::vector<std::string>>& argsList) {
-  TempDir io;
-  std::string script;
-  for (size_t i = 0; i < argsList.size(); ++i) {
-    std::string cmd = quote(TESSERA_CLI);
-    cmd += " diff";
-    for (const std::string& a : argsList[i]) {
-      cmd += ' ';  // appended piecewise: GCC 12 misreports " " + string (-Wrestrict)
-      cmd += quote(a);
-    }
-    const std::string n = std::to_string(i);
-    script += "(" + cmd + " >" + quote(io / ("out" + n)) + " 2>" + quote(io / ("err" + n)) +
-              " </dev/null; echo $? >" + quote(io / ("status" + n)) + ") &\n";
-  }
-  script += "wait\n";
-  const std::string file = io.write("run.sh", script);
-  if (std::system(("sh " + quote(file)).c_str()) != 0) ADD_FAILURE() << "sh failed";
-  std::vector<Result> results(argsList.size());
-  for (size_t i = 0; i < argsList.size(); ++i) {
-    const std::string n = std::to_string(i);
-    results[i].status = std::atoi(readText(io / ("status" + n)).c_str());
-    results[i].out = readText(io / ("out" + n));
-    results[i].err = readText(io / ("err" + n));
-  }
-  return results;
+/// Runs `tessera diff ARGS` for each argument list, all at once.
+std::vector<Result> runDiffs(std::vector<std::vector<std::string>> argsList) {
+  for (std::vector<std::string>& a : argsList) a.insert(a.begin(), "diff");
+  return tessera::test::runAll(argsList);
 }
 
 #define EXPECT_CONTAINS(haystack, needle) \

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_runner.h"
 #include "temp_dir.h"
 #include "tessera/raster/target.h"
 #include "tessera/scenes/image_io.h"
@@ -32,70 +33,12 @@ const std::string kBox = kModels + "/BoxTextured/BoxTextured.gltf";
 const std::string kVenice = std::string(TESSERA_SOURCE_DIR) +
                             "/scenes/assets/envmaps/venice_sunset_1k/venice_sunset_1k.hdr";
 
+using tessera::test::quote;
+using tessera::test::readText;
+using tessera::test::Result;
+using tessera::test::runAll;
+using tessera::test::runTessera;
 using tessera::test::TempDir;
-std::string quote(const std::string& s) {
-  std::string r = "'";
-  for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return r + "'";
-}
-
-std::string readText(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-/// Runs `tessera ARGS` with stdout and stderr captured in files (not a terminal).
-Result runTessera(const std::vector<std::string>& args) {
-  TempDir io;
-  std::string cmd = quote(TESSERA_CLI);
-  for (const std::string& a : args) {
-    cmd += ' ';  // appended piecewise: GCC 12 misreports " " + string (-Wrestrict)
-    cmd += quote(a);
-  }
-  cmd += " >" + quote(io / "out") + " 2>" + quote(io / "err") + " </dev/null";
-  const int raw = std::system(cmd.c_str());
-  Result r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-  r.out = readText(io.path / "out");
-  r.err = readText(io.path / "err");
-  return r;
-}
-
-/// Runs several `tessera` command lines at once (each process mostly waits for its shared
-/// libraries to load, so this saves most of the time of running them one by one).
-std::vector<Result> runAll(const std::vector<std::vector<std::string>>& argsList) {
-  TempDir io;
-  std::string script;
-  for (size_t i = 0; i < argsList.size(); ++i) {
-    std::string cmd = quote(TESSERA_CLI);
-    for (const std::string& a : argsList[i]) {
-      cmd += ' ';
-      cmd += quote(a);
-    }
-    const std::string n = std::to_string(i);
-    script += "(" + cmd + " >" + quote(io / ("out" + n)) + " 2>" + quote(io / ("err" + n)) +
-              " </dev/null; echo $? >" + quote(io / ("status" + n)) + ") &\n";
-  }
-  script += "wait\n";
-  const std::string file = io.write("run.sh", script);
-  std::system(("sh " + quote(file)).c_str());
-  std::vector<Result> results(argsList.size());
-  for (size_t i = 0; i < argsList.size(); ++i) {
-    const std::string n = std::to_string(i);
-    results[i].status = std::atoi(readText(io.path / ("status" + n)).c_str());
-    results[i].out = readText(io.path / ("out" + n));
-    results[i].err = readText(io.path / ("err" + n));
-  }
-  return results;
-}
-
 #define EXPECT_CONTAINS(haystack, needle) \
   EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "message: " << (haystack)
 

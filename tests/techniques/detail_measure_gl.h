@@ -11,6 +11,7 @@
 
 #include "detail_measure.h"
 #include "tessera/glref/glref.h"
+#include "tessera/glref/scene_gl.h"
 #include "tessera/techniques/cone.h"
 #include "tessera/techniques/horizon.h"
 #include "tessera/techniques/relief_prewarp.h"
@@ -83,31 +84,11 @@ inline std::unique_ptr<OwnedBakedMaps> bakedMapsFor(const std::string& technique
   return m;
 }
 
-/// A 3D texture of `t`'s level 0 (RGBA32F, no mips) on unit 2, through raw GL: glref wraps 2D and
-/// cube textures only. Returns the texture name (deleted by the caller).
+/// A 3D texture of `t`'s level 0 (RGBA32F, no mips) on unit 2 (scene_gl.h's uploadVolume).
+/// Returns the texture name (deleted by the caller).
 inline unsigned bindVolume(glref::Context& gl, const Texture3D& t) {
-  auto genTextures = reinterpret_cast<PFNGLGENTEXTURESPROC>(gl.proc("glGenTextures"));
-  auto activeTexture = reinterpret_cast<PFNGLACTIVETEXTUREPROC>(gl.proc("glActiveTexture"));
-  auto bindTexture = reinterpret_cast<PFNGLBINDTEXTUREPROC>(gl.proc("glBindTexture"));
-  auto texImage3D = reinterpret_cast<PFNGLTEXIMAGE3DPROC>(gl.proc("glTexImage3D"));
-  auto texParameteri = reinterpret_cast<PFNGLTEXPARAMETERIPROC>(gl.proc("glTexParameteri"));
-  std::vector<glm::vec4> texels;
-  for (int z = 0; z < t.depth(); ++z)
-    for (int y = 0; y < t.height(); ++y)
-      for (int x = 0; x < t.width(); ++x) texels.push_back(t.texel(0, x, y, z));
-  GLuint name = 0;
-  genTextures(1, &name);
-  activeTexture(GL_TEXTURE2);
-  bindTexture(GL_TEXTURE_3D, name);
-  texImage3D(GL_TEXTURE_3D, 0, GL_RGBA32F, t.width(), t.height(), t.depth(), 0, GL_RGBA, GL_FLOAT,
-             texels.data());
-  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
-  texParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
-  activeTexture(GL_TEXTURE0);
+  const unsigned name = glref::uploadVolume(gl, t);
+  glref::bindVolume(gl, 2, name);
   return name;
 }
 

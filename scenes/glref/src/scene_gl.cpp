@@ -98,8 +98,8 @@ void main() {
   fragColor = vec4(l, l, l, 1.0);
 })";
 
-// 3D textures through raw GL (Context wraps 2D and cube ones): level 0 as RGBA32F, trilinear,
-// repeat in s and t, clamp in r (GlslBindings::Texture::texture3D).
+}  // namespace
+
 unsigned uploadVolume(Context& gl, const Texture3D& t) {
   auto genTextures = reinterpret_cast<PFNGLGENTEXTURESPROC>(gl.proc("glGenTextures"));
   auto bindTexture = reinterpret_cast<PFNGLBINDTEXTUREPROC>(gl.proc("glBindTexture"));
@@ -131,6 +131,8 @@ void bindVolume(Context& gl, unsigned unit, unsigned name) {
   bindTexture(GL_TEXTURE_3D, name);
   activeTexture(GL_TEXTURE0);
 }
+
+namespace {
 
 GLenum glFilter(Filter f, MipmapMode m) {
   if (m == MipmapMode::none) return f == Filter::nearest ? GL_NEAREST : GL_LINEAR;
@@ -290,7 +292,6 @@ struct SceneGL::Prepared {
   };
   std::vector<Draw> draws;
   std::map<std::pair<const Texture2D*, int>, unsigned> textures;
-  Texture2D fallback;  // render.cpp's lodFallback
 };
 
 SceneGL::SceneGL(Context& gl, const scene::Scene& sc, const scene::RenderSettings& settingsIn)
@@ -567,10 +568,6 @@ void SceneGL::initPrepared(Context& gl, const scene::Scene& sc) {
   const bool lod = m.settings.view == scene::View::lod;
   m.program = gl.program(kPreparedVS, lod ? kLodFS : kNormalFS);
   m.framebuffer = gl.framebuffer(m.settings.width, m.settings.height, ColorFormat::rgba8, true);
-  {
-    std::vector<uint8_t> grey(256 * 256 * 4, 128);
-    P.fallback = Texture2D::fromPixels(256, 256, 4, 1, grey.data(), false);
-  }
   for (const scene::SceneRenderer::PreparedDraw& pd : P.renderer->preparedDraws()) {
     const techniques::Surface& s = *pd.surface;
     const techniques::VertexInputs& v = s.vertices;
@@ -595,7 +592,7 @@ void SceneGL::initPrepared(Context& gl, const scene::Scene& sc) {
     if (lod) {
       const sampler2D& base = s.material.baseColor.map;
       d.texture = base ? m.uploadTexture(*base.image, base.sampler, P.textures)
-                       : m.uploadTexture(P.fallback, Sampler{}, P.textures);
+                       : m.uploadTexture(P.renderer->lodFallback(), Sampler{}, P.textures);
     }
     P.draws.push_back(d);
     m.triangles += pd.indices.size() / 3;

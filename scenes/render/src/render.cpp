@@ -699,6 +699,8 @@ std::vector<SceneRenderer::PreparedDraw> SceneRenderer::preparedDraws() const {
   return r;
 }
 
+const Texture2D& SceneRenderer::lodFallback() const { return impl_->lodFallback; }
+
 glm::vec4 SceneRenderer::clearColor() const {
   const View view = impl_->settings.view;
   if (view == View::primitive || view == View::overdraw) return glm::vec4(0.0f);

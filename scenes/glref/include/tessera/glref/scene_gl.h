@@ -14,6 +14,12 @@
 
 namespace tessera::glref {
 
+/// A 3D texture through raw GL (Context wraps 2D and cube ones): level 0 of `t` as RGBA32F,
+/// trilinear, repeat in s and t, clamp in r. Returns the GL name; the caller deletes it.
+unsigned uploadVolume(Context& gl, const Texture3D& t);
+/// Binds the 3D texture `name` to texture unit `unit` (unit 0 stays active).
+void bindVolume(Context& gl, unsigned unit, unsigned name);
+
 class SceneGL {
  public:
   /// Supported views: basecolor, uv, primitive, depth, normal, lod, and the shaded view with any

@@ -148,6 +148,9 @@ class SceneRenderer {
   /// What the technique's GLSL twin needs bound to draw `draw` as render() does (technique.h's
   /// GlslBindings: the program's own textures, tangent vectors, uniforms); none for views.
   techniques::GlslBindings glslBindings(const PreparedDraw& draw) const;
+  /// The lod view's stand-in for a draw without a base colour texture: 256x256 grey, full chain,
+  /// read with the default (trilinear, repeat) sampler.
+  const Texture2D& lodFallback() const;
   /// The frame's clear colour (linear).
   glm::vec4 clearColor() const;
 
