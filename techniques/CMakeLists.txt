@@ -35,6 +35,7 @@ add_library(tessera_techniques STATIC
   src/relief_prewarp.cpp
   src/normalmap.cpp
   src/emnm.cpp
+  src/envmap.cpp
   src/bake.cpp
   src/bake_files.cpp
   ${_tessera_glsl_cpp}
