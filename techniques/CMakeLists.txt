@@ -3,7 +3,8 @@
 # scenes use it, it never includes scenes.
 set(_tessera_glsl_dir ${CMAKE_CURRENT_SOURCE_DIR}/include/tessera/techniques)
 set(_tessera_glsl background.vert background.frag lit.vert lit.frag toon.frag displacement.tese
-  normalmap.vert normalmap.frag emnm.frag surface_detail.vert parallax.frag offset_limited.frag pom.frag relief.frag cone.frag relaxed_cone.frag sphere_trace.frag horizon.frag dual_depth_relief.frag relief_prewarp.frag)
+  normalmap.vert normalmap.frag emnm.frag surface_detail.vert parallax.frag offset_limited.frag pom.frag relief.frag cone.frag relaxed_cone.frag sphere_trace.frag horizon.frag dual_depth_relief.frag relief_prewarp.frag
+  mirror.frag glass.frag)
 
 # Each GLSL file becomes a string (tessera::techniques::glsl::<stem>_<ext>), `#include "x"` lines
 # replaced by the file x beside it, so the GL harness compiles what a student reads.
@@ -35,6 +36,9 @@ add_library(tessera_techniques STATIC
   src/relief_prewarp.cpp
   src/normalmap.cpp
   src/emnm.cpp
+  src/env_program.cpp
+  src/mirror.cpp
+  src/glass.cpp
   src/envmap.cpp
   src/bake.cpp
   src/bake_files.cpp

@@ -13,6 +13,8 @@ const Technique& litTechnique();
 const Technique& toonTechnique();
 const Technique& normalMapTechnique();
 const Technique& emnmTechnique();
+const Technique& mirrorTechnique();
+const Technique& glassTechnique();
 const Technique& parallaxTechnique();
 const Technique& offsetLimitedTechnique();
 const Technique& pomTechnique();
@@ -35,6 +37,8 @@ struct Registry {
         &toonTechnique(),
         &normalMapTechnique(),
         &emnmTechnique(),
+        &mirrorTechnique(),
+        &glassTechnique(),
         &horizonTechnique(),
         &parallaxTechnique(),
         &offsetLimitedTechnique(),
@@ -76,11 +80,20 @@ std::string rangeText(const Parameter& p) {
     case ParameterType::file:
       s << "file";
       break;
+    case ParameterType::choice:
+      for (size_t i = 0; i < p.choices.size(); ++i) s << (i ? "|" : "") << p.choices[i];
+      break;
   }
   return s.str();
 }
 
 /// "light (direction x,y,z, default -0.4,0.6,0.7), ambient (number 0..1, default 0.15)".
+/// A parameter's default as the user writes it (a choice's name, numbers otherwise).
+std::string defaultText(const Parameter& p) {
+  if (p.type == ParameterType::choice) return p.choices.at(size_t(p.defaultValue.at(0)));
+  return formatValue(p.defaultValue);
+}
+
 std::string parameterList(const Technique& t) {
   if (t.parameters.empty()) return t.name + " has no parameters";
   std::string s = t.name + "'s parameters: ";
@@ -89,7 +102,7 @@ std::string parameterList(const Technique& t) {
     s += (i ? ", " : "") + p.name + " (" + parameterTypeName(p.type) + " " + rangeText(p) +
          (p.type == ParameterType::image || p.type == ParameterType::file
               ? ""
-              : ", default " + formatValue(p.defaultValue)) +
+              : ", default " + defaultText(p)) +
          ")";
   }
   return s;
@@ -136,6 +149,8 @@ const char* parameterTypeName(ParameterType t) {
       return "image";
     case ParameterType::file:
       return "baked";
+    case ParameterType::choice:
+      return "one of";
   }
   return "?";
 }
@@ -216,6 +231,13 @@ ParameterValues parseParameters(const Technique& t, const std::map<std::string, 
       v.givenNames.push_back(key);
       continue;
     }
+    if (p.type == ParameterType::choice) {
+      auto c = std::find(p.choices.begin(), p.choices.end(), value);
+      if (c == p.choices.end()) fail(t, key + ": must be one of " + rangeText(p));
+      v.values[key] = {float(c - p.choices.begin())};
+      v.givenNames.push_back(key);
+      continue;
+    }
     std::vector<float> x = parseNumbers(t, key, value, p.type == ParameterType::direction ? 3 : 1);
     switch (p.type) {
       case ParameterType::number:
@@ -236,6 +258,7 @@ ParameterValues parseParameters(const Technique& t, const std::map<std::string, 
         break;
       case ParameterType::image:
       case ParameterType::file:
+      case ParameterType::choice:
         break;
     }
     v.values[key] = x;
@@ -279,11 +302,12 @@ std::string describe(const Technique& t) {
     std::string lhs = "    " + p.name + "=" +
                       (p.type == ParameterType::direction                                ? "x,y,z"
                        : p.type == ParameterType::image || p.type == ParameterType::file ? "PATH"
+                       : p.type == ParameterType::choice                                 ? "NAME"
                                                                                          : "v");
     if (lhs.size() < 20) lhs.resize(20, ' ');
     s << lhs << parameterTypeName(p.type) << " " << rangeText(p);
     if (p.type != ParameterType::image && p.type != ParameterType::file)
-      s << ", default " << formatValue(p.defaultValue);
+      s << ", default " << defaultText(p);
     if (p.use == ParameterUse::withoutEnvironment) s << "; only without --env";
     if (p.use == ParameterUse::withEnvironment) s << "; only with --env";
     s << "\n" << std::string(20, ' ') << p.description << "\n";

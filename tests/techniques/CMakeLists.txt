@@ -2,7 +2,7 @@
 # against hand-worked values, the bakes (bake.h) against their definitions, each technique
 # against the displaced geometry, and each technique against its GLSL twin on Mesa llvmpipe.
 tessera_test(test_techniques test_lit.cpp test_toon.cpp test_displacement.cpp test_bake.cpp
-  test_surface_detail.cpp test_normalmap.cpp)
+  test_surface_detail.cpp test_normalmap.cpp test_env_techniques.cpp)
 target_link_libraries(test_techniques PRIVATE tessera_techniques)
 
 if(TARGET tessera_glscene)

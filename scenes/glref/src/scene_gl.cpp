@@ -244,6 +244,7 @@ struct SceneGL::Shaded {
   };
   std::vector<unsigned> volumes;  // 3D textures (raw GL names), deleted with the scene
   std::map<const Texture3D*, unsigned> volumeOf;  // each uploaded once
+  std::map<const TextureCube*, unsigned> cubeOf;  // the technique's cubes, each uploaded once
   std::vector<Draw> draws;
   size_t opaqueDraws = 0;
   std::map<std::pair<const Texture2D*, int>, unsigned> textures;
@@ -536,6 +537,12 @@ void SceneGL::initShaded(Context& gl, const scene::Scene& sc) {
         d.textures[k] = m.uploadTexture(*bound[k]->map.image, bound[k]->map.sampler, L.textures);
     d.state = drawState(*pd.state);
     for (const techniques::GlslBindings::Texture& t : bindings.textures) {
+      if (t.textureCube) {
+        auto [it, made] = L.cubeOf.try_emplace(t.textureCube, 0u);
+        if (made) it->second = m.uploadCube(*t.textureCube);
+        d.extra.push_back(it->second);
+        continue;
+      }
       if (t.texture3D) {
         auto [it, made] = L.volumeOf.try_emplace(t.texture3D, 0u);
         if (made) {
@@ -551,6 +558,7 @@ void SceneGL::initShaded(Context& gl, const scene::Scene& sc) {
         smp.mipmapMode = MipmapMode::none;
       }
       if (t.clampToEdge) smp.addressModeU = smp.addressModeV = AddressMode::clampToEdge;
+      if (t.sampler) smp = *t.sampler;
       d.extra.push_back(m.uploadTexture(*t.texture2D, smp, L.textures));
     }
     d.bindings = std::move(bindings);
@@ -720,6 +728,8 @@ void SceneGL::renderShaded() {
       const unsigned unit = unsigned(7 + k);
       if (t.texture3D) {
         bindVolume(gl, unit, d.extra[k]);
+      } else if (t.textureCube) {
+        gl.bindTexture(unit, d.extra[k], true);
       } else {
         gl.bindTexture(unit, d.extra[k]);
       }

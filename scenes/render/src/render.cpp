@@ -557,7 +557,7 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     frame.orthographic = m.camera.orthographic;
     frame.convention = settings.convention;
     frame.progress = settings.preparationProgress;
-    if (env) frame.environment = {&env->radiance, &env->irradiance};
+    if (env) frame.environment = {&env->radiance, &env->irradiance, env->derived.get()};
     if (!shaded)
       frame.output = settings.view == View::uv ? techniques::FrameOutput::texcoord
                                                : techniques::FrameOutput::depth;

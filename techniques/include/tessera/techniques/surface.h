@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 
@@ -73,7 +75,28 @@ struct Surface {
 struct EnvironmentMaps {
   const TextureCube* radiance = nullptr;
   const TextureCube* irradiance = nullptr;
+  /// Where programs keep what they compute from the environment (null: each program its own).
+  class DerivedMaps* derived = nullptr;
   explicit operator bool() const { return radiance != nullptr; }
+};
+
+/// Maps computed from one environment (a pre-filtered cube, the environment in another mapping),
+/// made once and kept with the environment, so that every program of every frame shading with it
+/// shares them: a Phong pre-filter takes about a second. A key names the map and how it was made
+/// ("phong 256 8", say) and always the same type. Thread-safe: a map is made under the lock.
+class DerivedMaps {
+ public:
+  template <class M, class Make>
+  std::shared_ptr<const M> get(const std::string& key, Make&& make) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::shared_ptr<const void>& slot = maps_[key];
+    if (!slot) slot = std::make_shared<const M>(make());
+    return std::static_pointer_cast<const M>(slot);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const void>> maps_;
 };
 
 /// What a frame's draws write. Techniques that move the point they shade (the surface-detail

@@ -13,6 +13,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -40,6 +41,7 @@ enum class ParameterType {
   boolean,    ///< 0 or 1
   image,      ///< a path to an image, which the renderer loads (FrameInputs::images)
   file,       ///< a path to a file the technique reads itself (a baked map, say)
+  choice,     ///< one of Parameter::choices by name; its GLSL uniform is the index (an int)
 };
 const char* parameterTypeName(ParameterType t);
 
@@ -55,6 +57,8 @@ struct Parameter {
   ParameterUse use = ParameterUse::always;
   /// An image read by its first channel only (a grey height map): a colour one gets a note.
   bool firstChannel = false;
+  /// A choice's names, in the order of their indices; defaultValue holds the default's index.
+  std::vector<std::string> choices = {};
 };
 
 /// Parsed parameter values: every parameter of the technique, given or defaulted.
@@ -63,6 +67,8 @@ class ParameterValues {
   float number(const std::string& name) const;
   int integer(const std::string& name) const { return int(number(name)); }
   bool boolean(const std::string& name) const { return number(name) != 0.0f; }
+  /// A choice's index (Parameter::choices).
+  int choice(const std::string& name) const { return int(number(name)); }
   glm::vec3 vec3(const std::string& name) const;
   /// An image or file parameter's path as given; empty when it was not.
   std::string path(const std::string& name) const;
@@ -94,8 +100,11 @@ struct GlslBindings {
     std::string uniform;  ///< the sampler's name in the GLSL
     const Texture2D* texture2D = nullptr;
     const Texture3D* texture3D = nullptr;  ///< level 0, trilinear, repeat in s and t, clamp in r
-    bool nearest = false;                  ///< GL_NEAREST and level 0 only (else trilinear)
-    bool clampToEdge = false;              ///< else repeat
+    const TextureCube* textureCube = nullptr;  ///< every level, trilinear, seamless
+    /// A 2D texture's sampler state, when given; else `nearest` and `clampToEdge` say.
+    std::optional<Sampler> sampler = std::nullopt;
+    bool nearest = false;      ///< GL_NEAREST and level 0 only (else trilinear)
+    bool clampToEdge = false;  ///< else repeat
   };
   std::vector<Texture> textures;
   std::vector<std::pair<std::string, std::vector<float>>> uniforms;  ///< float, vec2 or vec3

@@ -29,6 +29,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,6 +38,7 @@
 
 #include "tessera/shading/texture.h"
 #include "tessera/shading/texture_cube.h"
+#include "tessera/techniques/surface.h"
 
 namespace tessera::scene {
 
@@ -68,6 +70,9 @@ struct Environment {
   TextureCube irradiance;  ///< diffuse term
   EnvironmentLayout layout = EnvironmentLayout::latLong;
   std::string source;  ///< the --env argument
+  /// What techniques derive from the radiance (pre-filtered cubes, other mappings), made on first
+  /// use and shared by every frame and every copy of this environment.
+  std::shared_ptr<techniques::DerivedMaps> derived = std::make_shared<techniques::DerivedMaps>();
 };
 
 /// An environment from a radiance cube (computes its irradiance cube).

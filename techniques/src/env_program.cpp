@@ -1,0 +1,45 @@
+#include "env_program.h"
+
+namespace tessera::techniques {
+
+EnvProgram::EnvProgram(const std::string& technique, const FrameInputs& frame) : frame_(frame) {
+  if (!frame.environment) throw ParameterError(technique + " needs an environment (--env)");
+  viewer_.eye = frame.eye;
+  viewer_.orthographic = frame.orthographic;
+  viewer_.towardsViewer = worldDirection(frame, glm::vec3(0.0f, 0.0f, 1.0f));
+  lookUp(frame.environment.radiance);
+}
+
+void EnvProgram::lookUp(const TextureCube* cube, std::shared_ptr<const void> keep) {
+  env_ = {};
+  env_.mapping = env::Mapping::cube;
+  env_.cube = {cube, {}};  // trilinear, seamless
+  if (keep) keep_.push_back(std::move(keep));
+}
+
+DrawStats EnvProgram::renderBackground(const Framebuffer& fb, PixelTrace* trace) const {
+  return drawEnvironmentBackground(fb, frame_, samplerCube{frame_.environment.radiance, {}}, trace);
+}
+
+GlslBindings EnvProgram::glslBindings(const DrawCall&, const Surface&) const {
+  GlslBindings b;
+  GlslBindings::Texture cube;
+  cube.uniform = "envCube";
+  // A 2D mapping still binds a cube to envCube: two sampler types on one unit are an error.
+  cube.textureCube =
+      env_.mapping == env::Mapping::cube ? env_.cube.image : frame_.environment.radiance;
+  b.textures.push_back(cube);
+  if (env_.mapping != env::Mapping::cube) {
+    GlslBindings::Texture image;
+    image.uniform = "envImage";
+    image.texture2D = env_.image.image;
+    image.sampler = env_.image.sampler;
+    b.textures.push_back(image);
+  }
+  b.intUniforms.push_back({"envMapping", int(env_.mapping)});
+  b.uniforms = uniforms_;
+  b.keepAlive = keep_;
+  return b;
+}
+
+}  // namespace tessera::techniques

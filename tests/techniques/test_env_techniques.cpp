@@ -1,0 +1,208 @@
+// The environment-mapping techniques' functors (mirror.h, glass.h, diffuse.h, glossy.h) on single
+// pixels: cubes whose faces are each one constant colour say which direction a lookup took, and
+// constant environments are the furnace tests (a mirror, a white diffuse surface, a clear glass
+// all show the constant).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+
+#include "tessera/raster/fragment.h"
+#include "tessera/techniques/glass.h"
+#include "tessera/techniques/mirror.h"
+
+using namespace tessera;
+using namespace tessera::techniques;
+
+namespace {
+
+// +X red, -X green, +Y blue, -Y yellow, +Z cyan, -Z magenta.
+const glm::vec4 kFace[6] = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1},
+                            {1, 1, 0, 1}, {0, 1, 1, 1}, {1, 0, 1, 1}};
+
+// Faces of 16 x 16 texels: seamless bilinear filtering mixes neighbouring faces only within half a
+// texel of an edge, where the minor axis exceeds 15/16 of the major one.
+TextureCube labelledCube(const glm::vec4 (&face)[6]) {
+  std::array<std::vector<std::vector<glm::vec4>>, 6> levels;
+  for (int f = 0; f < 6; ++f) levels[size_t(f)] = {std::vector<glm::vec4>(16 * 16, face[f])};
+  return TextureCube::fromLevels(Format::rgba32Float, levels, 16);
+}
+TextureCube constantCube(glm::vec4 c) {
+  const glm::vec4 face[6] = {c, c, c, c, c, c};
+  return labelledCube(face);
+}
+env::samplerEnv bind(const TextureCube& cube) {
+  env::samplerEnv e;
+  e.cube = {&cube, {}};
+  return e;
+}
+
+glm::vec4 lane0(const Fragment<scalar::qfloat>& f) {
+  return {f.color.x[0], f.color.y[0], f.color.z[0], f.color.w[0]};
+}
+
+/// A surface point at the origin with normal n (not necessarily unit).
+lit::EnvVaryings<float> at(glm::vec3 n) {
+  lit::EnvVaryings<float> in{};
+  in.normal = n;
+  in.color = {1, 1, 1, 1};
+  return in;
+}
+
+template <class FS>
+glm::vec4 shade(const FS& fs, const lit::EnvVaryings<float>& in) {
+  const lit::EnvVaryings<float> zero{};
+  return lane0(shadePixel<lit::EnvVaryings>(fs, in, zero, zero));
+}
+
+/// shadePixel with the quad's facing given: a back face (seen from inside a mesh).
+template <class FS>
+glm::vec4 shadeBackFace(const FS& fs, const lit::EnvVaryings<float>& in) {
+  using T = scalar::qfloat;
+  constexpr size_t n = sizeof(lit::EnvVaryings<float>) / sizeof(float);
+  float a[n];
+  std::memcpy(a, &in, sizeof a);
+  T lanes[n];
+  for (size_t k = 0; k < n; ++k) lanes[k] = T(a[k]);
+  lit::EnvVaryings<T> quad;
+  std::memcpy(static_cast<void*>(&quad), lanes, sizeof quad);
+  Fragment<T> frag;
+  frag.gl_FrontFacing = false;
+  fs(quad, frag);
+  return lane0(frag);
+}
+
+void expectColor(glm::vec4 got, glm::vec4 want, float tolerance = 1e-5f) {
+  EXPECT_NEAR(got.x, want.x, tolerance);
+  EXPECT_NEAR(got.y, want.y, tolerance);
+  EXPECT_NEAR(got.z, want.z, tolerance);
+  EXPECT_EQ(got.w, 1.0f);
+}
+
+}  // namespace
+
+// A plane facing the camera reflects the camera's own direction back (+Z); seen from the side
+// (eye at (-3, 0, 1)) it reflects I = (3, 0, -1) / sqrt 10 to (3, 0, 1) / sqrt 10, whose major
+// axis is +X; an orthographic camera looking down -Z at a normal tilted by 45 degrees about Y
+// reflects to +X exactly.
+TEST(MirrorFunctor, ReflectsAboutTheNormal) {
+  const TextureCube cube = labelledCube(kFace);
+  mirror::Uniforms u;
+  u.env = bind(cube);
+  u.viewer.eye = {0, 0, 5};
+  expectColor(shade(mirror::FS{&u}, at({0, 0, 2})), kFace[4]);  // +Z; n need not be unit
+  u.viewer.eye = {-3, 0, 1};
+  expectColor(shade(mirror::FS{&u}, at({0, 0, 1})), kFace[0]);  // +X
+  u.viewer.eye = {0, 3, 1};
+  expectColor(shade(mirror::FS{&u}, at({0, 0, 1})), kFace[3]);  // -Y
+  u.viewer.orthographic = true;
+  u.viewer.towardsViewer = {0, 0, 1};
+  expectColor(shade(mirror::FS{&u}, at({1, 0, 1})), kFace[0]);  // +X
+}
+
+// No back-face flip: the normal as interpolated, whichever side is seen.
+TEST(MirrorFunctor, BackFacesReflectAboutTheMeshNormal) {
+  const TextureCube cube = labelledCube(kFace);
+  mirror::Uniforms u;
+  u.env = bind(cube);
+  u.viewer.eye = {-3, 0, 1};
+  expectColor(shadeBackFace(mirror::FS{&u}, at({0, 0, 1})), kFace[0]);
+}
+
+// Furnace: under a constant environment a mirror shows the constant, at any angle.
+TEST(MirrorFunctor, ConstantEnvironment) {
+  const glm::vec4 c(0.5f, 0.25f, 2.0f, 1.0f);
+  const TextureCube cube = constantCube(c);
+  mirror::Uniforms u;
+  u.env = bind(cube);
+  u.viewer.eye = {0.3f, -2.0f, 1.0f};
+  for (glm::vec3 n : {glm::vec3(0, 0, 1), glm::vec3(1, 2, 3), glm::vec3(-1, 0.1f, 0)})
+    expectColor(shade(mirror::FS{&u}, at(n)), c, 1e-6f);
+}
+
+// ior = 1 passes the view ray straight through: from (-3, 0, 1) the ray goes on towards +X,
+// and the exact Fresnel term is 0 there (the Schlick one is not, at a slant).
+TEST(GlassFunctor, IndexOneGoesStraightThrough) {
+  const TextureCube cube = labelledCube(kFace);
+  glass::Uniforms u;
+  u.env = bind(cube);
+  u.ior = 1.0f;
+  u.fresnel = glass::Fresnel::exact;
+  u.viewer.eye = {-3, 0, 1};
+  expectColor(shade(glass::FS{&u}, at({0, 0, 1})), kFace[0]);  // +X, not the mirror's
+  u.viewer.eye = {0, 0, 5};
+  expectColor(shade(glass::FS{&u}, at({0, 0, 1})), kFace[5]);  // -Z
+}
+
+// At 60 degrees from the normal into ior 1.5: R = (sin 60, 0, cos 60) on +X (red), T has
+// sin t = sin 60 / 1.5 and lies on -Z (blue here): red = F, blue = 1 - F. The exact unpolarised
+// Fresnel reflectance there is 0.0892 (Rs = 0.1766, Rp = 0.0018 for n = 1.5, worked out in double
+// below); Schlick's is 0.04 + 0.96 / 32 = 0.07. At normal incidence both are F0 = 0.04.
+TEST(GlassFunctor, FresnelMixesReflectionAndRefraction) {
+  glm::vec4 face[6] = {{1, 0, 0, 1}, {0, 0, 0, 1}, {0, 0, 0, 1},
+                       {0, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
+  const TextureCube cube = labelledCube(face);
+  glass::Uniforms u;
+  u.env = bind(cube);
+  const double si = std::sqrt(3.0) / 2.0, ci = 0.5, st = si / 1.5, ct = std::sqrt(1.0 - st * st);
+  const double rs = (ci - 1.5 * ct) / (ci + 1.5 * ct), rp = (1.5 * ci - ct) / (1.5 * ci + ct);
+  const float exact = float(0.5 * (rs * rs + rp * rp));
+  ASSERT_NEAR(exact, 0.0892f, 1e-4f);
+  u.viewer.eye = glm::vec3(-si, 0.0, ci) * 4.0f;
+  u.fresnel = glass::Fresnel::exact;
+  expectColor(shade(glass::FS{&u}, at({0, 0, 1})), {exact, 0.0f, 1.0f - exact, 1.0f});
+  u.fresnel = glass::Fresnel::schlick;
+  expectColor(shade(glass::FS{&u}, at({0, 0, 1})), {0.07f, 0.0f, 0.93f, 1.0f});
+  u.viewer.eye = {0, 0, 5};  // normal incidence: F0 of +Z (green) over -Z (blue)
+  expectColor(shade(glass::FS{&u}, at({0, 0, 1})), {0.0f, 0.04f, 0.96f, 1.0f});
+}
+
+// Inside the object (a back face) at 71.6 degrees from the normal, beyond the critical angle of
+// 41.8 degrees for ior 1.5: total internal reflection, the reflected direction only (+X).
+// Head-on from inside the ray leaves through the face (-Z here).
+TEST(GlassFunctor, TotalInternalReflectionOnTheWayOut) {
+  const TextureCube cube = labelledCube(kFace);
+  glass::Uniforms u;
+  u.env = bind(cube);
+  u.viewer.eye = {-3, 0, 1};
+  for (glass::Fresnel f : {glass::Fresnel::schlick, glass::Fresnel::exact}) {
+    u.fresnel = f;
+    // The mesh's normal points away from the viewer: the face is seen from inside.
+    expectColor(shadeBackFace(glass::FS{&u}, at({0, 0, -1})), kFace[0]);
+  }
+  u.viewer.eye = {0, 0, 5};
+  u.fresnel = glass::Fresnel::exact;
+  const glm::vec4 out = shadeBackFace(glass::FS{&u}, at({0, 0, -1}));
+  // F0 = 0.04 of +Z (cyan) over -Z (magenta).
+  expectColor(out, glm::mix(kFace[5], kFace[4], 0.04f));
+}
+
+// Dispersion: each channel refracts with its own index, and under a constant environment every
+// channel's mix of the constant is the constant (furnace). At 60 degrees with ior 1.5 and
+// dispersion 0.4, red (1.1) refracts to sin t = 0.787, cos t = 0.617: major axis +X, red's own
+// face, as its reflection is: red = 1. Blue (1.9) refracts to sin t = 0.456 (-Z, magenta, blue 1)
+// and reflects to +X (blue 0): blue = 1 - F_blue = 0.85. Green (1.5) lands on -Z and +X, both green
+// 0.
+TEST(GlassFunctor, DispersionAndTheFurnace) {
+  const glm::vec4 c(0.5f, 0.25f, 2.0f, 1.0f);
+  const TextureCube constant = constantCube(c);
+  glass::Uniforms u;
+  u.env = bind(constant);
+  u.dispersion = 0.05f;
+  u.viewer.eye = {0.3f, -2.0f, 1.0f};
+  for (glass::Fresnel f : {glass::Fresnel::schlick, glass::Fresnel::exact}) {
+    u.fresnel = f;
+    for (glm::vec3 n : {glm::vec3(0, 0, 1), glm::vec3(1, 2, 3)})
+      expectColor(shade(glass::FS{&u}, at(n)), c, 2e-6f);
+  }
+  const TextureCube cube = labelledCube(kFace);
+  u.env = bind(cube);
+  u.dispersion = 0.4f;
+  u.fresnel = glass::Fresnel::exact;
+  u.viewer.eye = glm::vec3(-std::sqrt(3.0f) / 2.0f, 0.0f, 0.5f) * 4.0f;
+  const glm::vec4 r = shade(glass::FS{&u}, at({0, 0, 1}));
+  EXPECT_NEAR(r.x, 1.0f, 1e-5f);
+  EXPECT_NEAR(r.y, 0.0f, 1e-5f);
+  EXPECT_NEAR(r.z, 0.852f, 2e-3f);
+}
