@@ -8,4 +8,7 @@ target_link_libraries(test_techniques PRIVATE tessera_techniques)
 if(TARGET tessera_glscene)
   tessera_test(test_techniques_llvmpipe test_lit_llvmpipe.cpp test_surface_detail_llvmpipe.cpp)
   target_link_libraries(test_techniques_llvmpipe PRIVATE tessera_glscene)
+  # Their own executable, so that each stays well under 30 s.
+  tessera_test(test_env_techniques_llvmpipe test_env_llvmpipe.cpp)
+  target_link_libraries(test_env_techniques_llvmpipe PRIVATE tessera_glscene)
 endif()

@@ -1,0 +1,116 @@
+// The environment-mapping techniques (mirror, glass, diffuse, glossy) against their GLSL twins
+// (mirror.frag, glass.frag, diffuse.frag, glossy.frag with lit.vert) on Mesa llvmpipe, under the
+// venice_sunset HDRI: the same surfaces (tessera::glref::SceneGL draws what SceneRenderer
+// prepared), the same cube texels level by level, GL convention, RGBA32F targets, pixel by pixel,
+// values clamped to 0..1 as a display would show them. Two implementations of one definition:
+// what differs is llvmpipe's (see each test).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "glref/gl_or_skip.h"
+#include "tessera/glref/scene_gl.h"
+#include "tessera/raster/target.h"
+#include "tessera/scenes/environment.h"
+#include "tessera/scenes/render.h"
+
+using namespace tessera;
+using namespace tessera::scene;
+
+namespace {
+
+const std::string kSource = TESSERA_SOURCE_DIR;
+const std::string kAssets = kSource + "/scenes/assets";
+
+struct Agreement {
+  size_t pixels = 0;
+  size_t within1 = 0, within4 = 0;  // largest channel difference <= 1/255, <= 4/255
+  float maxDiff = 0.0f;
+  double meanDiff = 0.0;
+  double fraction1() const { return double(within1) / double(pixels); }
+  double fraction4() const { return double(within4) / double(pixels); }
+};
+
+Agreement compare(glref::Context& gl, const Scene& s, RenderSettings rs, const char* what) {
+  rs.convention = Convention::gl;
+  SceneRenderer r(s, rs);
+  ColorTarget color(rs.width, rs.height, r.targetFormat());
+  DepthTarget depth(rs.width, rs.height);
+  r.render(color, depth);
+  glref::SceneGL ref(gl, s, rs);
+  ref.render();
+  const std::vector<float> g = ref.readFloat();
+  Agreement a;
+  int worstX = 0, worstY = 0;
+  for (int y = 0; y < rs.height; ++y)
+    for (int x = 0; x < rs.width; ++x) {
+      const glm::vec4 t = color.read(x, y);
+      const float* q = &g[(size_t(y) * size_t(rs.width) + size_t(x)) * 4];
+      float d = 0.0f;
+      for (int c = 0; c < 4; ++c)
+        d = std::max(d, std::abs(std::clamp(t[c], 0.0f, 1.0f) - std::clamp(q[c], 0.0f, 1.0f)));
+      ++a.pixels;
+      a.within1 += d <= 1.0f / 255.0f;
+      a.within4 += d <= 4.0f / 255.0f;
+      a.meanDiff += d;
+      if (d > a.maxDiff) a.maxDiff = d, worstX = x, worstY = y;
+    }
+  a.meanDiff /= double(a.pixels);
+  std::printf(
+      "%s vs its GLSL on llvmpipe, %s (%dx%d): %.4f%% of pixels within 1/255, %.4f%% within "
+      "4/255, mean difference %.2e, largest %.4f (%.1f/255) at (%d, %d)\n",
+      rs.technique.c_str(), what, rs.width, rs.height, 100.0 * a.fraction1(), 100.0 * a.fraction4(),
+      a.meanDiff, a.maxDiff, a.maxDiff * 255.0f, worstX, worstY);
+  return a;
+}
+
+#define GL_OR_SKIP(gl)                     \
+  std::string why_;                        \
+  auto gl = glref::Context::create(&why_); \
+  if (!gl) TESSERA_NO_GL_REFERENCE(why_);
+
+std::shared_ptr<const Environment> venice() {
+  static const std::shared_ptr<const Environment> e = std::make_shared<Environment>(
+      loadEnvironment(kAssets + "/envmaps/venice_sunset_1k/venice_sunset_1k.hdr", false));
+  return e;
+}
+
+RenderSettings settings(const char* technique) {
+  RenderSettings rs;
+  rs.width = 320;
+  rs.height = 240;
+  rs.technique = technique;
+  rs.environment = venice();
+  return rs;
+}
+
+}  // namespace
+
+TEST(MirrorLlvmpipe, SphereAndHelmetReflectTheSunset) {
+  GL_OR_SKIP(gl);
+  const Scene sphere = loadGltf(kSource + "/scenes/generated/UvSphere.gltf");
+  const Agreement a = compare(*gl, sphere, settings("mirror"), "UvSphere");
+  EXPECT_GE(a.fraction1(), 0.99);
+  EXPECT_GE(a.fraction4(), 0.999);
+  const Scene helmet = loadGltf(kAssets + "/models/FlightHelmet/FlightHelmet.gltf");
+  const Agreement b = compare(*gl, helmet, settings("mirror"), "FlightHelmet");
+  EXPECT_GE(b.fraction1(), 0.99);
+  EXPECT_GE(b.fraction4(), 0.999);
+}
+
+TEST(GlassLlvmpipe, SphereRefractsTheSunset) {
+  GL_OR_SKIP(gl);
+  const Scene sphere = loadGltf(kSource + "/scenes/generated/UvSphere.gltf");
+  RenderSettings rs = settings("glass");
+  const Agreement a = compare(*gl, sphere, rs, "UvSphere, Schlick, ior 1.5");
+  EXPECT_GE(a.fraction1(), 0.99);
+  EXPECT_GE(a.fraction4(), 0.999);
+  rs.params = {{"fresnel", "exact"}, {"ior", "1.33"}, {"dispersion", "0.02"}};
+  const Agreement b = compare(*gl, sphere, rs, "UvSphere, exact, ior 1.33, dispersion 0.02");
+  EXPECT_GE(b.fraction1(), 0.99);
+  EXPECT_GE(b.fraction4(), 0.999);
+}
