@@ -40,6 +40,7 @@ add_library(tessera_techniques STATIC
   src/mirror.cpp
   src/glass.cpp
   src/envmap.cpp
+  src/env_convert.cpp
   src/bake.cpp
   src/bake_files.cpp
   ${_tessera_glsl_cpp}
