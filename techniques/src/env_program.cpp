@@ -1,20 +1,44 @@
 #include "env_program.h"
 
+#include "tessera/techniques/env_convert.h"
+
 namespace tessera::techniques {
+
+Parameter mapParameter() {
+  Parameter p{"map",
+              ParameterType::choice,
+              "the environment converted into this mapping and looked up there",
+              {0.0f}};
+  for (env::Mapping m :
+       {env::Mapping::cube, env::Mapping::latLong, env::Mapping::sphere, env::Mapping::paraboloid})
+    p.choices.push_back(env::mappingName(m));
+  return p;
+}
 
 EnvProgram::EnvProgram(const std::string& technique, const FrameInputs& frame) : frame_(frame) {
   if (!frame.environment) throw ParameterError(technique + " needs an environment (--env)");
   viewer_.eye = frame.eye;
   viewer_.orthographic = frame.orthographic;
   viewer_.towardsViewer = worldDirection(frame, glm::vec3(0.0f, 0.0f, 1.0f));
-  lookUp(frame.environment.radiance);
+  lookUp(frame.environment.radiance, env::Mapping::cube, "radiance");
 }
 
-void EnvProgram::lookUp(const TextureCube* cube, std::shared_ptr<const void> keep) {
-  env_ = {};
-  env_.mapping = env::Mapping::cube;
-  env_.cube = {cube, {}};  // trilinear, seamless
+void EnvProgram::lookUp(const TextureCube* cube, env::Mapping mapping, const std::string& key,
+                        std::shared_ptr<const void> keep) {
   if (keep) keep_.push_back(std::move(keep));
+  env_ = {};
+  if (mapping == env::Mapping::cube) {
+    env_.cube = {cube, {}};  // trilinear, seamless
+    return;
+  }
+  const std::shared_ptr<const env::EnvMap> converted =
+      deriveFromEnvironment<env::EnvMap>(frame_, key + " as " + env::mappingName(mapping), [&] {
+        env::EnvMap from;
+        from.cube = *cube;
+        return env::convert(from, mapping, env::defaultSize(from, mapping));
+      });
+  env_ = env::bindEnv(*converted);
+  keep_.push_back(converted);
 }
 
 DrawStats EnvProgram::renderBackground(const Framebuffer& fb, PixelTrace* trace) const {

@@ -24,9 +24,14 @@ std::shared_ptr<const M> deriveFromEnvironment(const FrameInputs& frame, const s
   return std::make_shared<const M>(make());
 }
 
+/// map=cube|latlong|sphere|paraboloid: the mapping the environment is converted into (once, with
+/// env::convert) and looked up in. Its index is env::Mapping's.
+Parameter mapParameter();
+
 class EnvProgram : public TraceableProgram {
  public:
-  /// Throws ParameterError when the frame has no environment.
+  /// Throws ParameterError when the frame has no environment. env() is the radiance cube until
+  /// lookUp() says otherwise.
   EnvProgram(const std::string& technique, const FrameInputs& frame);
 
   bool hasBackground() const override { return true; }
@@ -36,8 +41,10 @@ class EnvProgram : public TraceableProgram {
 
  protected:
   /// Makes `cube` (the environment's radiance, or a map derived from it and kept alive by `keep`)
-  /// what env() looks up.
-  void lookUp(const TextureCube* cube, std::shared_ptr<const void> keep = {});
+  /// what env() looks up, converted into `mapping` (at env::defaultSize, kept with the
+  /// environment under `key`) unless that is the cube.
+  void lookUp(const TextureCube* cube, env::Mapping mapping, const std::string& key,
+              std::shared_ptr<const void> keep = {});
   const env::samplerEnv& env() const { return env_; }
 
   FrameInputs frame_;

@@ -17,6 +17,7 @@ namespace {
 class GlassProgram final : public EnvProgram {
  public:
   GlassProgram(const ParameterValues& v, const FrameInputs& frame) : EnvProgram("glass", frame) {
+    lookUp(frame.environment.radiance, env::Mapping(v.choice("map")), "radiance");
     u_.env = env();
     u_.viewer = viewer_;
     u_.ior = v.number("ior");
@@ -63,6 +64,7 @@ const Technique& glassTechnique() {
          0.5f},
         fresnel,
     };
+    t.parameters.push_back(mapParameter());
     t.needs.normals = true;
     t.needs.environment = Needs::Environment::required;
     t.glsl = {glsl::lit_vert, glsl::glass_frag};

@@ -16,7 +16,8 @@ namespace {
 
 class MirrorProgram final : public EnvProgram {
  public:
-  MirrorProgram(const ParameterValues&, const FrameInputs& frame) : EnvProgram("mirror", frame) {
+  MirrorProgram(const ParameterValues& v, const FrameInputs& frame) : EnvProgram("mirror", frame) {
+    lookUp(frame.environment.radiance, env::Mapping(v.choice("map")), "radiance");
     u_.env = env();
     u_.viewer = viewer_;
   }
@@ -36,6 +37,7 @@ const Technique& mirrorTechnique() {
     Technique t;
     t.name = "mirror";
     t.description = "a perfect mirror: the environment looked up with reflect(I, n)";
+    t.parameters.push_back(mapParameter());
     t.needs.normals = true;
     t.needs.environment = Needs::Environment::required;
     t.glsl = {glsl::lit_vert, glsl::mirror_frag};

@@ -90,18 +90,30 @@ RenderSettings settings(const char* technique) {
 
 }  // namespace
 
+// Measured (320x240): UvSphere 99.63% within 1/255, 99.99% within 4/255, mean 7.2e-5, largest
+// 8.3/255; FlightHelmet 97.94%, 99.92%, mean 2.5e-4, largest 10.1/255. The differences are the
+// implicit level of detail alone: with textureLod(R, 0) on both sides (an experiment, not the
+// definition) the sphere agrees on 100% within 1/255 (largest 0.05/255) and the helmet on 99.995%
+// (largest 2.1/255). llvmpipe's cube LOD comes out up to 0.04 levels below the exact one
+// (docs/sampling.md), and the helmet's small curved parts reflect with steep LOD gradients, where
+// that moves the trilinear blend between the sunset's box-filtered levels.
 TEST(MirrorLlvmpipe, SphereAndHelmetReflectTheSunset) {
   GL_OR_SKIP(gl);
   const Scene sphere = loadGltf(kSource + "/scenes/generated/UvSphere.gltf");
   const Agreement a = compare(*gl, sphere, settings("mirror"), "UvSphere");
   EXPECT_GE(a.fraction1(), 0.99);
   EXPECT_GE(a.fraction4(), 0.999);
+  EXPECT_LT(a.meanDiff, 2e-4);
   const Scene helmet = loadGltf(kAssets + "/models/FlightHelmet/FlightHelmet.gltf");
   const Agreement b = compare(*gl, helmet, settings("mirror"), "FlightHelmet");
-  EXPECT_GE(b.fraction1(), 0.99);
-  EXPECT_GE(b.fraction4(), 0.999);
+  EXPECT_GE(b.fraction1(), 0.975);
+  EXPECT_GE(b.fraction4(), 0.998);
+  EXPECT_LT(b.meanDiff, 5e-4);
 }
 
+// Measured: Schlick, ior 1.5: 99.88% within 1/255, 99.996% within 4/255, mean 3.5e-5, largest
+// 8.3/255; exact Fresnel, ior 1.33, dispersion 0.02: 99.87%, 99.996%, 4.6e-5, 8.6/255. As for
+// the mirror, the implicit LOD of four lookups (the reflection and one refraction per channel).
 TEST(GlassLlvmpipe, SphereRefractsTheSunset) {
   GL_OR_SKIP(gl);
   const Scene sphere = loadGltf(kSource + "/scenes/generated/UvSphere.gltf");
@@ -113,4 +125,21 @@ TEST(GlassLlvmpipe, SphereRefractsTheSunset) {
   const Agreement b = compare(*gl, sphere, rs, "UvSphere, exact, ior 1.33, dispersion 0.02");
   EXPECT_GE(b.fraction1(), 0.99);
   EXPECT_GE(b.fraction4(), 0.999);
+}
+
+// map=: the environment converted into each 2D mapping (env::convert) and looked up there, on
+// both sides through envmap.glsl's twin of env::textureEnv. Measured: latlong 99.45% within 1/255,
+// 99.99% within 4/255 (largest 5.8/255); sphere 99.90%, 100% (3.9/255); paraboloid 99.50%,
+// 99.96% (11.9/255, at the seam of its two halves, where the LOD jumps). With textureLod 0 all
+// three agree on 100% within 1/255: the implicit LOD again.
+TEST(MirrorLlvmpipe, EveryMapping) {
+  GL_OR_SKIP(gl);
+  const Scene sphere = loadGltf(kSource + "/scenes/generated/UvSphere.gltf");
+  for (const char* map : {"latlong", "sphere", "paraboloid"}) {
+    RenderSettings rs = settings("mirror");
+    rs.params = {{"map", map}};
+    const Agreement a = compare(*gl, sphere, rs, (std::string("UvSphere, map=") + map).c_str());
+    EXPECT_GE(a.fraction1(), 0.99) << map;
+    EXPECT_GE(a.fraction4(), 0.999) << map;
+  }
 }

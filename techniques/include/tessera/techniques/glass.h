@@ -16,7 +16,8 @@
 //       total internal reflection (refract gives 0): F = 1, reflection only
 //   color = mix(texture(env, T), texture(env, R), F)
 // Dispersion: each channel its own index, ior - d, ior, ior + d for R, G, B (d = dispersion), its
-// own T and F; the reflection is the same for all three.
+// own T and F; the reflection is the same for all three. `env` is the environment in any of
+// envmap.h's mappings (map=), every lookup texture() with its implicit level of detail.
 #pragma once
 
 #include <glm/glm.hpp>
