@@ -28,6 +28,11 @@ std::shared_ptr<const M> deriveFromEnvironment(const FrameInputs& frame, const s
 /// env::convert) and looked up in. Its index is env::Mapping's.
 Parameter mapParameter();
 
+/// Every level of `cube` converted into the 2D mapping `to` on its own (env::convert of that level
+/// alone), as the levels of one image: a pre-filtered chain keeps its lobes. Level 0 is
+/// env::defaultSize rounded to a multiple of 2^(levels - 1), so that the sizes halve exactly.
+env::EnvMap convertEachLevel(const TextureCube& cube, env::Mapping to);
+
 class EnvProgram : public TraceableProgram {
  public:
   /// Throws ParameterError when the frame has no environment. env() is the radiance cube until
@@ -45,6 +50,8 @@ class EnvProgram : public TraceableProgram {
   /// environment under `key`) unless that is the cube.
   void lookUp(const TextureCube* cube, env::Mapping mapping, const std::string& key,
               std::shared_ptr<const void> keep = {});
+  /// Makes `map` (kept alive with the program) what env() looks up.
+  void lookUp(std::shared_ptr<const env::EnvMap> map);
   const env::samplerEnv& env() const { return env_; }
 
   FrameInputs frame_;

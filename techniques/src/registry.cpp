@@ -15,6 +15,7 @@ const Technique& normalMapTechnique();
 const Technique& emnmTechnique();
 const Technique& mirrorTechnique();
 const Technique& glassTechnique();
+const Technique& diffuseTechnique();
 const Technique& parallaxTechnique();
 const Technique& offsetLimitedTechnique();
 const Technique& pomTechnique();
@@ -33,21 +34,14 @@ struct Registry {
   std::vector<const Technique*> all;
   Registry() {
     all = {
-        &litTechnique(),
-        &toonTechnique(),
-        &normalMapTechnique(),
-        &emnmTechnique(),
-        &mirrorTechnique(),
-        &glassTechnique(),
-        &horizonTechnique(),
-        &parallaxTechnique(),
-        &offsetLimitedTechnique(),
-        &pomTechnique(),
-        &reliefTechnique(),
-        &reliefPrewarpTechnique(),
-        &dualDepthReliefTechnique(),
-        &coneTechnique(),
-        &relaxedConeTechnique(),
+        &litTechnique(),           &toonTechnique(),
+        &normalMapTechnique(),     &emnmTechnique(),
+        &mirrorTechnique(),        &glassTechnique(),
+        &diffuseTechnique(),       &horizonTechnique(),
+        &parallaxTechnique(),      &offsetLimitedTechnique(),
+        &pomTechnique(),           &reliefTechnique(),
+        &reliefPrewarpTechnique(), &dualDepthReliefTechnique(),
+        &coneTechnique(),          &relaxedConeTechnique(),
         &sphereTraceTechnique(),
     };
   }

@@ -143,3 +143,26 @@ TEST(MirrorLlvmpipe, EveryMapping) {
     EXPECT_GE(a.fraction4(), 0.999) << map;
   }
 }
+
+// Measured: FlightHelmet 99.96% within 1/255, 100% within 4/255, mean 7.7e-5, largest 1.8/255;
+// NormalTangentMirrorTest 99.52%, 100%, 1.9e-4, 3.4/255; FlightHelmet with map=sphere 99.96%,
+// 100%, 1.8/255. The irradiance is read at level 0 (float texels, no LOD): what is left is lit's,
+// the 8-bit base colour and normal maps filtered with llvmpipe's reduced-precision weights and
+// its approximate inversesqrt on the normal.
+TEST(DiffuseLlvmpipe, HelmetAndNormalMapsUnderTheIrradiance) {
+  GL_OR_SKIP(gl);
+  const Scene helmet = loadGltf(kAssets + "/models/FlightHelmet/FlightHelmet.gltf");
+  const Agreement a = compare(*gl, helmet, settings("diffuse"), "FlightHelmet");
+  EXPECT_GE(a.fraction1(), 0.99);
+  EXPECT_GE(a.fraction4(), 0.999);
+  const Scene mirror =
+      loadGltf(kAssets + "/models/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
+  const Agreement b = compare(*gl, mirror, settings("diffuse"), "NormalTangentMirrorTest");
+  EXPECT_GE(b.fraction1(), 0.99);
+  EXPECT_GE(b.fraction4(), 0.999);
+  RenderSettings rs = settings("diffuse");
+  rs.params = {{"map", "sphere"}};
+  const Agreement c = compare(*gl, helmet, rs, "FlightHelmet, map=sphere");
+  EXPECT_GE(c.fraction1(), 0.99);
+  EXPECT_GE(c.fraction4(), 0.999);
+}

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "tessera/raster/fragment.h"
+#include "tessera/techniques/diffuse.h"
 #include "tessera/techniques/glass.h"
 #include "tessera/techniques/mirror.h"
 
@@ -205,4 +206,27 @@ TEST(GlassFunctor, DispersionAndTheFurnace) {
   EXPECT_NEAR(r.x, 1.0f, 1e-5f);
   EXPECT_NEAR(r.y, 0.0f, 1e-5f);
   EXPECT_NEAR(r.z, 0.852f, 2e-3f);
+}
+
+// Furnace: a white diffuse surface under a constant irradiance c shows c, whichever way it faces.
+TEST(DiffuseFunctor, WhiteUnderAConstantEnvironment) {
+  const glm::vec4 c(0.5f, 0.25f, 2.0f, 1.0f);
+  const TextureCube cube = constantCube(c);
+  diffuse::Uniforms u;
+  u.irradiance = bind(cube);
+  const Material white;
+  for (glm::vec3 n : {glm::vec3(0, 0, 1), glm::vec3(1, 2, 3), glm::vec3(-1, 0.1f, 0)})
+    expectColor(shade(diffuse::FS{&white, &u}, at(n)), c, 1e-6f);
+}
+
+// The albedo times the irradiance at the normal: +Y's (blue) for a normal up, and -Y's (yellow)
+// for the same mesh normal seen from behind (the shading normal turns towards the viewer).
+TEST(DiffuseFunctor, AlbedoTimesTheIrradianceAtTheNormal) {
+  const TextureCube cube = labelledCube(kFace);
+  diffuse::Uniforms u;
+  u.irradiance = bind(cube);
+  Material m;
+  m.baseColorFactor = {0.5f, 0.25f, 0.75f, 1.0f};
+  expectColor(shade(diffuse::FS{&m, &u}, at({0, 3, 0})), {0.0f, 0.0f, 0.75f, 1.0f});
+  expectColor(shadeBackFace(diffuse::FS{&m, &u}, at({0, 3, 0})), {0.5f, 0.25f, 0.0f, 1.0f});
 }
