@@ -12,6 +12,7 @@
 #include "tessera/techniques/diffuse.h"
 #include "tessera/techniques/glass.h"
 #include "tessera/techniques/mirror.h"
+#include "tessera/techniques/technique.h"
 
 using namespace tessera;
 using namespace tessera::techniques;
@@ -82,6 +83,36 @@ void expectColor(glm::vec4 got, glm::vec4 want, float tolerance = 1e-5f) {
 }
 
 }  // namespace
+
+// The four are registered with their GLSL (envmap.glsl's lookups resolved into it), need an
+// environment, and take map= as a choice by name; glass's fresnel= too.
+TEST(EnvironmentTechniques, RegisteredWithChoices) {
+  for (const char* name : {"mirror", "glass", "diffuse"}) {
+    const Technique* t = findTechnique(name);
+    ASSERT_NE(t, nullptr) << name;
+    EXPECT_EQ(t->needs.environment, Needs::Environment::required) << name;
+    EXPECT_NE(std::string(t->glsl.fragment).find("vec4 textureEnv"), std::string::npos) << name;
+    const ParameterValues v = parseParameters(*t, {{"map", "paraboloid"}}, true);
+    EXPECT_EQ(env::Mapping(v.choice("map")), env::Mapping::paraboloid) << name;
+    EXPECT_EQ(env::Mapping(parseParameters(*t, {}, true).choice("map")), env::Mapping::cube);
+    EXPECT_NE(describe(*t).find("map=NAME"), std::string::npos) << name;
+    try {
+      parseParameters(*t, {{"map", "octahedral"}}, true);
+      ADD_FAILURE() << name << ": map=octahedral accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_NE(std::string(e.what()).find("one of cube|latlong|sphere|paraboloid"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  const Technique& glass = *findTechnique("glass");
+  EXPECT_EQ(glass::Fresnel(parseParameters(glass, {{"fresnel", "exact"}}, true).choice("fresnel")),
+            glass::Fresnel::exact);
+  EXPECT_THROW(parseParameters(glass, {{"fresnel", "Exact"}}, true), ParameterError);
+  // A program needs the environment it shades with.
+  const ParameterValues v = parseParameters(glass, {}, true);
+  EXPECT_THROW(glass.create(v, FrameInputs{}), ParameterError);
+}
 
 // A plane facing the camera reflects the camera's own direction back (+Z); seen from the side
 // (eye at (-3, 0, 1)) it reflects I = (3, 0, -1) / sqrt 10 to (3, 0, 1) / sqrt 10, whose major
