@@ -37,6 +37,7 @@ add_library(tessera_techniques STATIC
   src/emnm.cpp
   src/envmap.cpp
   src/env_convert.cpp
+  src/env_files.cpp
   src/bake.cpp
   src/bake_files.cpp
   ${_tessera_glsl_cpp}

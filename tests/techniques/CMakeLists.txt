@@ -4,7 +4,7 @@
 tessera_test(test_techniques test_lit.cpp test_toon.cpp test_displacement.cpp test_bake.cpp
   test_surface_detail.cpp test_normalmap.cpp)
 target_link_libraries(test_techniques PRIVATE tessera_techniques)
-tessera_test(test_env_convert test_env_convert.cpp)
+tessera_test(test_env_convert test_env_convert.cpp test_env_projection.cpp)
 target_link_libraries(test_env_convert PRIVATE tessera_techniques)
 
 if(TARGET tessera_glscene)

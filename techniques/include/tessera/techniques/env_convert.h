@@ -53,4 +53,23 @@ TextureCube cubeFromLayout(const Texture2D& image, CubeLayout l);
 /// Lays out level `level` of a cube into one image (not `faces`), RGBA32F, one level.
 Texture2D layoutImage(const TextureCube& cube, CubeLayout l, int level = 0);
 
+// --- Files ---------------------------------------------------------------------------------------
+
+/// An environment read from files, and what was found in them.
+struct LoadedEnvMap {
+  EnvMap map;            ///< RGBA32F with mips; NaN and Inf channel values replaced by 0
+  std::string layout;    ///< "latlong", "sphere", "paraboloid", a cube layout's name or "six faces"
+  size_t nonFinite = 0;  ///< NaN and Inf channel values found (and replaced)
+  std::string format;    ///< the file's texel format as loaded (formatName)
+  int32_t width = 0, height = 0;  ///< the image's size (one face's for six faces)
+};
+
+/// Reads `spec`: one image, its mapping found from its proportions (2:1 lat-long, 1:1 sphere map,
+/// 4:3 and 3:4 crosses, 6:1 and 1:6 strips) unless `from` says (paraboloid for a 2:1 pair), or
+/// six comma-separated faces +X,-X,+Y,-Y,+Z,-Z. 8-bit images are sRGB-decoded unless `linear`.
+/// Throws std::invalid_argument for a malformed spec (not one or six names, an empty name, six
+/// faces with `from` other than cube) and std::runtime_error, naming the file, for a file that
+/// cannot be read or whose shape fits no layout (or faces that are not square or differ in size).
+LoadedEnvMap loadEnvMap(const std::string& spec, std::optional<Mapping> from, bool linear);
+
 }  // namespace tessera::techniques::env
