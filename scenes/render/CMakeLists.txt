@@ -2,6 +2,7 @@
 # says to compute when a file leaves them out (flat normals, MikkTSpace tangents).
 add_library(tessera_render STATIC
   src/camera.cpp
+  src/dynamic_cube.cpp
   src/environment.cpp
   src/pixel_history.cpp
   src/render.cpp

@@ -207,6 +207,29 @@ int32_t defaultSize(const EnvMap& from, Mapping to) {
 EnvMap convert(const EnvMap& from, Mapping to, int32_t size) {
   if (from.empty()) throw std::invalid_argument("convert: the source environment is empty");
   checkSize(size, "convert");
+  const int32_t fromSize = from.mapping == Mapping::cube ? from.cube.size() : from.image.height();
+  if (from.mapping == to && fromSize == size) {
+    // Same mapping and size: the texels as they are (in RGBA32F), no resampling.
+    EnvMap out = from;
+    if (to == Mapping::cube && from.cube.format() != Format::rgba32Float) {
+      out.cube = TextureCube::create(Format::rgba32Float, size, true);
+      for (int f = 0; f < 6; ++f) {
+        auto* px = static_cast<glm::vec4*>(out.cube.levelData(CubeFace(f), 0));
+        for (int32_t j = 0; j < size; ++j)
+          for (int32_t i = 0; i < size; ++i)
+            px[size_t(j) * size_t(size) + size_t(i)] = from.cube.texel(f, 0, i, j);
+      }
+      out.cube.generateMipmaps();
+    } else if (to != Mapping::cube && from.image.format() != Format::rgba32Float) {
+      out.image = Texture2D::create(Format::rgba32Float, from.image.width(), size, true);
+      auto* px = static_cast<glm::vec4*>(out.image.levelData(0));
+      for (int32_t y = 0; y < size; ++y)
+        for (int32_t x = 0; x < from.image.width(); ++x)
+          px[size_t(y) * size_t(from.image.width()) + size_t(x)] = from.image.texel(0, x, y);
+      out.image.generateMipmaps();
+    }
+    return out;
+  }
   const CubeSampler cs = trilinearCube();
   const Sampler s2 = from.mapping == Mapping::cube ? Sampler{} : envSampler2D(from.mapping);
   EnvMap out;

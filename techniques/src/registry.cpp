@@ -266,7 +266,8 @@ std::vector<Parameter> directionalLightParameters(ParameterUse use) {
 glm::vec3 worldDirection(const FrameInputs& frame, glm::vec3 viewDirection) {
   // The view matrix is a rotation and a translation: its transpose takes view directions to
   // world space.
-  return glm::normalize(glm::transpose(glm::mat3(frame.view)) * viewDirection);
+  return glm::normalize(glm::transpose(glm::mat3(frame.parameterView.value_or(frame.view))) *
+                        viewDirection);
 }
 
 std::string describe(const Technique& t) {

@@ -31,6 +31,9 @@ endif()
 # Environment maps: the lat-long mapping, conversion, strip/cross/faces detection and files, the
 # irradiance cube, and the lit technique's background and image-based light against analytic
 # directions.
+tessera_test(test_dynamic_cube test_dynamic_cube.cpp)
+target_link_libraries(test_dynamic_cube PRIVATE tessera_render)
+
 tessera_test(test_environment test_environment.cpp)
 target_link_libraries(test_environment PRIVATE tessera_render)
 

@@ -39,6 +39,16 @@ ResolvedCamera resolveCamera(const Scene& scene, const CameraChoice& choice, flo
   const float defaultFov = 45.0f;
   float fovy = float(double(choice.fovDegrees.value_or(defaultFov)) * M_PI / 180.0);
 
+  if (choice.view && choice.projection) {
+    r.view = *choice.view;
+    r.projection = *choice.projection;
+    // The view is a rotation (or a reflection) and a translation: the eye is -R^T t.
+    r.eye = -(glm::transpose(glm::mat3(r.view)) * glm::vec3(r.view[3]));
+    r.zNear = choice.zNear.value_or(0.1f);
+    r.zFar = choice.zFar.value_or(100.0f);
+    r.source = "explicit";
+    return r;
+  }
   if (choice.index >= 0 && size_t(choice.index) >= scene.cameraInstances.size()) {
     throw SettingsError("--camera " + std::to_string(choice.index) + ": the scene has " +
                         std::to_string(scene.cameraInstances.size()) + " camera(s)");

@@ -553,6 +553,8 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     techniques::FrameInputs frame;
     frame.view = m.camera.view;
     frame.projection = m.camera.projection;
+    if (settings.camera.view && settings.camera.projection)
+      frame.parameterView = settings.camera.parameterView;
     frame.eye = m.camera.eye;
     frame.orthographic = m.camera.orthographic;
     frame.convention = settings.convention;
@@ -647,7 +649,9 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     PipelineState st;
     st.convention = settings.convention;
     st.raster.cullMode = settings.cull.value_or(mat->doubleSided ? CullMode::none : CullMode::back);
-    st.raster.frontFace = item.mirrored ? FrontFace::clockwise : FrontFace::counterClockwise;
+    // A mirroring node and a mirroring view (a cube face's) each swap the winding.
+    const bool mirrored = item.mirrored != (glm::determinant(glm::mat3(m.camera.view)) < 0.0f);
+    st.raster.frontFace = mirrored ? FrontFace::clockwise : FrontFace::counterClockwise;
     st.depth = {true, true, CompareOp::less};
     if (settings.view == View::overdraw) {
       st.depth = {false, false, CompareOp::always};

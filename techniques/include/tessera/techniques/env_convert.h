@@ -20,7 +20,8 @@ namespace tessera::techniques::env {
 /// a lat-long or paraboloid image (2 size x size) and the side of a sphere map.
 int32_t defaultSize(const EnvMap& from, Mapping to);
 
-/// `from` resampled into `to` at `size` (see above); RGBA32F with a box-filtered mip chain.
+/// `from` resampled into `to` at `size` (see above); RGBA32F with a box-filtered mip chain. The
+/// same mapping at the same size is the texels unchanged.
 /// Throws std::invalid_argument for an empty source or a size outside 1..16384.
 EnvMap convert(const EnvMap& from, Mapping to, int32_t size);
 

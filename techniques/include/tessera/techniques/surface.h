@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -87,6 +88,9 @@ enum class FrameOutput {
 /// The frame every draw of a technique shares: camera and environment.
 struct FrameInputs {
   glm::mat4 view{1.0f}, projection{1.0f};
+  /// The view that view-space parameters (lit's light, say) are relative to, when it is not
+  /// `view`: a dynamic cube map's faces keep the light where the viewer of the cube has it.
+  std::optional<glm::mat4> parameterView;
   glm::vec3 eye{0.0f};  ///< world space (perspective cameras)
   bool orthographic = false;
   Convention convention = Convention::vulkan;

@@ -34,6 +34,13 @@ struct CameraChoice {
   int index = -1;  ///< the Nth camera node in depth-first order; -1: the first, else automatic
   std::optional<glm::vec3> eye, centre, up;  ///< --look-at
   std::optional<float> fovDegrees, zNear, zFar;
+  /// Both given: these matrices as they are (a cube face's, for a dynamic cube map), with zNear
+  /// and zFar (default 0.1 and 100) for what the technique is told. A view matrix that mirrors
+  /// (determinant < 0) swaps which faces are front faces.
+  std::optional<glm::mat4> view, projection;
+  /// With view and projection: the view that view-space technique parameters (lit's light) are
+  /// relative to; unset, `view`'s own.
+  std::optional<glm::mat4> parameterView;
 };
 
 struct ResolvedCamera {
