@@ -42,6 +42,7 @@ add_library(tessera_techniques STATIC
   src/diffuse.cpp
   src/envmap.cpp
   src/env_convert.cpp
+  src/env_files.cpp
   src/bake.cpp
   src/bake_files.cpp
   ${_tessera_glsl_cpp}

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -110,6 +111,9 @@ enum class FrameOutput {
 /// The frame every draw of a technique shares: camera and environment.
 struct FrameInputs {
   glm::mat4 view{1.0f}, projection{1.0f};
+  /// The view that view-space parameters (lit's light, say) are relative to, when it is not
+  /// `view`: a dynamic cube map's faces keep the light where the viewer of the cube has it.
+  std::optional<glm::mat4> parameterView;
   glm::vec3 eye{0.0f};  ///< world space (perspective cameras)
   bool orthographic = false;
   Convention convention = Convention::vulkan;
