@@ -36,6 +36,7 @@ add_library(tessera_techniques STATIC
   src/normalmap.cpp
   src/emnm.cpp
   src/envmap.cpp
+  src/env_filter.cpp
   src/bake.cpp
   src/bake_files.cpp
   ${_tessera_glsl_cpp}

@@ -33,3 +33,11 @@ if(TARGET tessera_glref)
   target_link_libraries(bench_surface_detail PRIVATE tessera_techniques tessera_glscene TBB::tbb)
   target_compile_definitions(bench_surface_detail PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Pre-filtering a real environment map (env_filter.h): the tool run against cmft's, each filter
+# alone, 1 and 2 threads (seconds; docs in the file).
+if(TARGET tessera_render)
+  add_executable(bench_env_filter bench_env_filter.cpp)
+  target_link_libraries(bench_env_filter PRIVATE tessera_techniques tessera_render)
+  target_compile_definitions(bench_env_filter PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

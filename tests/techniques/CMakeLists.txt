@@ -9,3 +9,13 @@ if(TARGET tessera_glscene)
   tessera_test(test_techniques_llvmpipe test_lit_llvmpipe.cpp test_surface_detail_llvmpipe.cpp)
   target_link_libraries(test_techniques_llvmpipe PRIVATE tessera_glscene)
 endif()
+
+# The environment pre-filters (env_filter.h): furnace, a bright texel against the analytic Phong
+# lobe, SH9 against the brute-force irradiance on the real maps, seams, determinism, the BRDF table
+# against a quadrature. The real maps need the scene loader.
+tessera_test(test_env_filter test_env_filter.cpp)
+target_link_libraries(test_env_filter PRIVATE tessera_techniques)
+if(TARGET tessera_render)
+  target_link_libraries(test_env_filter PRIVATE tessera_render)
+  target_compile_definitions(test_env_filter PRIVATE TESSERA_HAVE_SCENES=1)
+endif()

@@ -4,15 +4,22 @@
 // Every filter integrates over the source cube's texels, each weighted by its exact solid angle
 // (envmap.h, cubeTexelSolidAngle), across face edges as the sphere has no edges: the output is
 // continuous across the cube's seams. Each output texel is computed on its own from its centre's
-// direction, so the result is the same bits with any thread count.
+// direction, so the result is the same bits with any thread count. Each output is normalized by
+// the discrete sum of its weights: a constant environment filters to that constant. Bad arguments
+// (an empty cube, a size outside 1..16384, more levels than the chain of `size`) throw
+// std::invalid_argument. How it is made fast: env_filter.cpp.
 //
 //   phong       level l holds the normalized Phong lobe (n + 1) / 2pi max(0, dot(r, w))^n around r,
 //               n = phongExponent(l): cmft's glossScale/glossBias mapping
 //                 n(l) = 2^(glossScale (1 - l / (levels - 1)) + glossBias)
 //               (10 and 1 by default: n from 2048 at level 0 down to 2 at the last level). A shader
-//               looks up textureLod(R, phongLevel(n)).
+//               looks up textureLod(R, phongLevel(n)). The lobe is cut where cos^n < 1e-4 (the
+//               normalized lobe's energy beyond is below 1e-4).
 //   ggx         level l holds the split-sum's pre-filtered radiance for roughness l / (levels - 1)
-//               (Karis 2013, with n = v = r): the integral of D_GGX(h) max(0, n.l) L(l).
+//               (Karis 2013, with n = v = r): the integral of D_GGX(h) max(0, n.l) L(l), alpha =
+//               roughness^2, over the cone holding 99 % of D(h) (n.h) dh (GGX's tails are heavy;
+//               the 1 % left out is renormalized away). Level 0 (roughness 0, a mirror) is the
+//               solid-angle-weighted mean of the source texels inside each output texel.
 //   irradiance  (1 / pi) integral L(w) max(0, n.w) dw for every n: the Lambertian diffuse term
 //               (albedo x this).
 //   sh          the nine spherical-harmonic coefficients of the radiance (bands 0..2) and the
@@ -70,7 +77,15 @@ glm::dvec3 irradianceSH9(const SphericalHarmonics9& sh, glm::dvec3 n);
 TextureCube irradianceCubeSH9(const SphericalHarmonics9& sh, int32_t size = 64);
 
 /// The split-sum's BRDF table (Karis 2013): texel (i, j) at n.v = (i + 0.5) / size, roughness =
-/// (j + 0.5) / size holds the scale (R) and bias (G) of F0 in the specular term. RGBA32F.
+/// (j + 0.5) / size holds the scale (R) and bias (G) of F0 in the specular term. RGBA32F. GGX with
+/// alpha = roughness^2 and Smith-Schlick G (k = alpha / 2), importance sampled with 1024
+/// Hammersley points (error about 1e-3).
 Texture2D brdfLut(int32_t size = 64);
+
+namespace detail {
+/// c^n as the Phong filter computes it (float; +, -, *, / and bit operations only, the same bits
+/// on every CPU): relative error below 4e-6 for c in [1e-4^(1/n), 1], n >= 1. For its test.
+float phongPow(float c, float n);
+}  // namespace detail
 
 }  // namespace tessera::techniques::env
