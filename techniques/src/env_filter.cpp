@@ -60,8 +60,7 @@ namespace {
 // the same order, so they give the same bits (no FMA: the build disables contraction). Every
 // function taking these types is inlined into the two kernels, so no value crosses an ABI
 // boundary and GCC's -Wpsabi note about AVX arguments does not apply.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
+#pragma GCC diagnostic ignored "-Wpsabi"  // for this file: templates instantiate at its end
 constexpr int kLanes = 8;
 using v8f = float __attribute__((vector_size(32)));
 using v8i = int32_t __attribute__((vector_size(32)));
@@ -84,6 +83,11 @@ TESSERA_LANES v8f select(v8i mask, v8f a, v8f b) {
   return (v8f)((mask & (v8i)a) | (~mask & (v8i)b));
 }
 TESSERA_LANES v8f splat(float x) { return v8f{} + x; }
+TESSERA_LANES bool none(v8i mask) {
+  uint64_t half[4];
+  std::memcpy(half, &mask, sizeof half);
+  return (half[0] | half[1] | half[2] | half[3]) == 0;
+}
 // ceil(p / q) for q > 0.
 inline int32_t ceilDiv(int64_t p, int64_t q) { return int32_t(p >= 0 ? (p + q - 1) / q : -(-p / q)); }
 
@@ -135,8 +139,13 @@ TESSERA_LANES v8f phongPowLanes(v8f c, float n) {
 
 struct SourceLevel {
   int32_t size = 0, stride = 0;
-  // Six faces of size rows of stride floats; the padding is zero (no weight, no direction).
+  // Six faces of size rows of stride floats; the padding is zero (no weight, no direction). The
+  // premultiplied radiance rw, gw, bw always; the unit directions and solid angles w once the
+  // level is chosen as a source (withGeometry), with each face's first moments: the sums of d
+  // times (rw, gw, bw, w), for the linear (cosine) lobe's whole faces.
   std::vector<float> dx, dy, dz, w, rw, gw, bw;
+  std::array<std::array<double, 12>, 6> moments{};
+  bool geometry = false;
   size_t index(int f, int32_t j, int32_t i) const {
     return (size_t(f) * size_t(size) + size_t(j)) * size_t(stride) + size_t(i);
   }
@@ -167,13 +176,17 @@ SourceLevel allocateLevel(int32_t m) {
   s.size = m;
   s.stride = (m + kLanes - 1) / kLanes * kLanes + kLanes;
   const size_t n = size_t(6) * size_t(m) * size_t(s.stride);
-  for (std::vector<float>* v : {&s.dx, &s.dy, &s.dz, &s.w, &s.rw, &s.gw, &s.bw}) v->assign(n, 0.0f);
+  for (std::vector<float>* v : {&s.rw, &s.gw, &s.bw}) v->assign(n, 0.0f);
   return s;
 }
 
-// Directions and solid angles of a level (radiance is filled by the caller).
-void fillGeometry(SourceLevel& s, const std::vector<double>& omega) {
+// Directions, solid angles and moments of a level, once.
+const SourceLevel& withGeometry(SourceLevel& s) {
+  if (s.geometry) return s;
   const int32_t m = s.size;
+  const std::vector<double> omega = faceSolidAngles(m);
+  const size_t n = size_t(6) * size_t(m) * size_t(s.stride);
+  for (std::vector<float>* v : {&s.dx, &s.dy, &s.dz, &s.w}) v->assign(n, 0.0f);
   parallelFor(size_t(6) * size_t(m), [&](size_t item) {
     const int f = int(item / size_t(m));
     const int32_t j = int32_t(item % size_t(m));
@@ -185,6 +198,22 @@ void fillGeometry(SourceLevel& s, const std::vector<double>& omega) {
       s.w[k] = float(omega[size_t(j) * size_t(m) + size_t(i)]);
     }
   });
+  parallelFor(6, [&](size_t f) {
+    std::array<double, 12> sum{};
+    for (int32_t j = 0; j < m; ++j)
+      for (int32_t i = 0; i < m; ++i) {
+        const size_t k = s.index(int(f), j, i);
+        const double e[4] = {s.rw[k], s.gw[k], s.bw[k], s.w[k]};
+        for (int q = 0; q < 4; ++q) {
+          sum[size_t(q)] += double(s.dx[k]) * e[q];
+          sum[size_t(4 + q)] += double(s.dy[k]) * e[q];
+          sum[size_t(8 + q)] += double(s.dz[k]) * e[q];
+        }
+      }
+    s.moments[f] = sum;
+  });
+  s.geometry = true;
+  return s;
 }
 
 std::vector<SourceLevel> buildPyramid(const TextureCube& radiance, int32_t coarsest) {
@@ -194,7 +223,6 @@ std::vector<SourceLevel> buildPyramid(const TextureCube& radiance, int32_t coars
   {
     SourceLevel& s = levels.back();
     const std::vector<double> omega = faceSolidAngles(m0);
-    fillGeometry(s, omega);
     parallelFor(size_t(6) * size_t(m0), [&](size_t item) {
       const int f = int(item / size_t(m0));
       const int32_t j = int32_t(item % size_t(m0));
@@ -210,7 +238,6 @@ std::vector<SourceLevel> buildPyramid(const TextureCube& radiance, int32_t coars
   while (levels.back().size % 2 == 0 && levels.back().size / 2 >= coarsest) {
     const SourceLevel& fine = levels.back();
     SourceLevel s = allocateLevel(fine.size / 2);
-    fillGeometry(s, faceSolidAngles(s.size));
     parallelFor(size_t(6) * size_t(s.size), [&](size_t item) {
       const int f = int(item / size_t(s.size));
       const int32_t j = int32_t(item % size_t(s.size));
@@ -229,14 +256,14 @@ std::vector<SourceLevel> buildPyramid(const TextureCube& radiance, int32_t coars
 }
 
 // The coarsest pyramid level with at least three texels per sigma (and kMinSourceSize).
-const SourceLevel& sourceFor(const std::vector<SourceLevel>& pyramid, double sigma) {
+const SourceLevel& sourceFor(std::vector<SourceLevel>& pyramid, double sigma) {
   const double meanTexelAngle = 1.4472025091165353;  // sqrt(4 pi / 6)
   for (size_t l = pyramid.size(); l-- > 0;) {
-    const SourceLevel& s = pyramid[l];
+    SourceLevel& s = pyramid[l];
     if (s.size >= kMinSourceSize && meanTexelAngle / double(s.size) * kTexelsPerSigma <= sigma)
-      return s;
+      return withGeometry(s);
   }
-  return pyramid.front();
+  return withGeometry(pyramid.front());
 }
 
 // --- The cone's footprint on a face -------------------------------------------------------------
@@ -296,6 +323,7 @@ inline void indexRange(double lo, double hi, int32_t m, int32_t& i0, int32_t& i1
 
 template <int Terms>
 struct PhongLobe {
+  static constexpr bool linear = false;
   float cMin, n;
   TESSERA_LANES v8i inside(v8f c) const { return c >= splat(cMin); }
   TESSERA_LANES v8f weight(v8f c) const {
@@ -306,6 +334,7 @@ struct PhongLobe {
 // D_GGX(h) (n.l) with (n.h)^2 = (1 + c) / 2, constant factors left out (they cancel): the
 // denominator (1 - x) + x alpha^2 is written so that 1 - c is exact near the peak.
 struct GgxLobe {
+  static constexpr bool linear = false;
   float cMin, alpha2;
   TESSERA_LANES v8i inside(v8f c) const { return c >= splat(cMin); }
   TESSERA_LANES v8f weight(v8f c) const {
@@ -315,6 +344,7 @@ struct GgxLobe {
 };
 
 struct CosineLobe {
+  static constexpr bool linear = true;  // a face wholly in the hemisphere is r . its moments
   TESSERA_LANES v8i inside(v8f c) const { return c > v8f{}; }
   TESSERA_LANES v8f weight(v8f c) const { return c; }
 };
@@ -328,6 +358,18 @@ TESSERA_LANES glm::vec4 integrateBody(const SourceLevel& s, const Cone& cone, gl
   double sum[4] = {0.0, 0.0, 0.0, 0.0};
   for (int f = 0; f < 6; ++f) {
     const glm::dvec3 local = faceLocal(f, r);
+    if constexpr (Lobe::linear) {
+      // The face's corners (+-1, +-1, 1) all well inside the hemisphere: so is every texel
+      // centre, and sum c_k e_k = r . sum d_k e_k.
+      const double lowest = local.z - std::abs(local.x) - std::abs(local.y);
+      if (lowest > 1e-5) {
+        const std::array<double, 12>& mo = s.moments[size_t(f)];
+        for (int q = 0; q < 4; ++q)
+          sum[q] += r.x * mo[size_t(q)] + r.y * mo[size_t(4 + q)] + r.z * mo[size_t(8 + q)];
+        continue;
+      }
+      if (local.z + std::abs(local.x) + std::abs(local.y) <= 0.0) continue;  // wholly behind
+    }
     double sLo, sHi, tLo, tHi;
     if (!coneExtent(cone, local.x, local.z, sLo, sHi)) continue;
     if (!coneExtent(cone, local.y, local.z, tLo, tHi)) continue;
@@ -361,6 +403,7 @@ TESSERA_LANES glm::vec4 integrateBody(const SourceLevel& s, const Cone& cone, gl
         const size_t k = base + size_t(i);
         const v8f c = rx * load(&s.dx[k]) + ry * load(&s.dy[k]) + rz * load(&s.dz[k]);
         const v8i keep = lobe.inside(c) & ((laneIndex + i) <= (v8i{} + b));
+        if (none(keep)) continue;  // a corner of the cone's box: nothing to add
         const v8f wt = select(keep, lobe.weight(c), v8f{});
         aw += wt * load(&s.w[k]);
         ar += wt * load(&s.rw[k]);
@@ -511,7 +554,6 @@ float phongPow(float c, float n) {
   });
 }
 }  // namespace detail
-#pragma GCC diagnostic pop
 
 double phongExponent(int level, int levels, double glossScale, double glossBias) {
   const double x = levels > 1 ? double(level) / double(levels - 1) : 0.0;
@@ -529,7 +571,7 @@ TextureCube filterPhong(const TextureCube& radiance, const PhongOptions& options
   checkInput("filterPhong", radiance);
   checkLevels("filterPhong", options.size, options.levels);
   PinnedFloatingPoint pinned;
-  const std::vector<SourceLevel> pyramid = buildPyramid(radiance, kMinSourceSize);
+  std::vector<SourceLevel> pyramid = buildPyramid(radiance, kMinSourceSize);
   CubeLevels out;
   for (auto& face : out) face.resize(size_t(options.levels));
   ProgressByLevel report(progress, options.size, options.levels);
@@ -558,11 +600,11 @@ TextureCube filterGgx(const TextureCube& radiance, const GgxOptions& options,
   checkInput("filterGgx", radiance);
   checkLevels("filterGgx", options.size, options.levels);
   PinnedFloatingPoint pinned;
-  const std::vector<SourceLevel> pyramid = buildPyramid(radiance, kMinSourceSize);
+  std::vector<SourceLevel> pyramid = buildPyramid(radiance, kMinSourceSize);
   CubeLevels out;
   for (auto& face : out) face.resize(size_t(options.levels));
   ProgressByLevel report(progress, options.size, options.levels);
-  const SourceLevel& finest = pyramid.front();
+  const SourceLevel& finest = withGeometry(pyramid.front());
   for (int l = 0; l < options.levels; ++l) {
     const int32_t n = std::max(1, options.size >> l);
     const double roughness = options.levels > 1 ? double(l) / double(options.levels - 1) : 0.0;
@@ -620,8 +662,8 @@ TextureCube filterIrradiance(const TextureCube& radiance, int32_t size, const Pr
   checkInput("filterIrradiance", radiance);
   checkSize("filterIrradiance", size);
   PinnedFloatingPoint pinned;
-  const std::vector<SourceLevel> pyramid = buildPyramid(radiance, kIrradianceSourceSize);
-  const SourceLevel& src = pyramid.back();  // the coarsest of at least 32 texels
+  std::vector<SourceLevel> pyramid = buildPyramid(radiance, kIrradianceSourceSize);
+  const SourceLevel& src = withGeometry(pyramid.back());  // the coarsest of >= 32 texels
   CubeLevels out;
   for (auto& face : out) face.resize(1);
   ProgressByLevel report(progress, size, 1);
