@@ -412,14 +412,18 @@ TEST(envFilter, brdfLutAgainstQuadrature) {
 }
 
 TEST(envFilter, progressFromTheCallingThread) {
-  const TextureCube source = makeCube(16, [](int, int32_t, int32_t) { return glm::vec4(1.0f); });
+  // Rows heavy enough (broad GGX lobes over a 32-texel source) that the workers take some.
+  const TextureCube source = makeCube(32, [](int, int32_t, int32_t) { return glm::vec4(1.0f); });
+  const int saved = threadCount();
+  setThreadCount(2);
   std::vector<double> seen;
   const std::thread::id caller = std::this_thread::get_id();
   bool sameThread = true;
-  env::filterPhong(source, {16, 5}, [&](double f) {
+  env::filterGgx(source, {32, 3}, [&](double f) {
     seen.push_back(f);
     sameThread = sameThread && std::this_thread::get_id() == caller;
   });
+  setThreadCount(saved);
   ASSERT_FALSE(seen.empty());
   EXPECT_TRUE(sameThread);
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
@@ -444,7 +448,8 @@ TEST(envFilter, badArgumentsThrow) {
   try {
     env::filterPhong(one, {256, 10});
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("levels"), std::string::npos) << e.what();
+    // Named by the function and the problem (not a texture's own check further down).
+    EXPECT_NE(std::string(e.what()).find("filterPhong: 10 levels"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(env::filterPhong(one, {8, 4}));
 }
