@@ -4,38 +4,49 @@
 //
 // Source pyramid. Level 0 of the input is read once; coarser levels halve the face size while it
 // is even, each texel holding the sum of its four children's radiance x solid angle (so energy is
-// kept exactly). Every texel carries its unit direction, its exact solid angle (the four-atan2
-// integral of envmap.h, cubeTexelSolidAngle, evaluated once per grid corner and shared by the six
-// faces) and its premultiplied radiance, as float arrays in rows padded to the vector width.
+// kept exactly). A level chosen as a source also gets its texels' unit directions and exact solid
+// angles (the four-atan2 integral of envmap.h, cubeTexelSolidAngle, evaluated once per grid corner
+// and shared by the six faces), as float arrays in rows padded to the vector width.
 //
 // Level choice. A lobe of angular standard deviation sigma is integrated from the coarsest source
 // level whose mean texel angle sqrt(4 pi / 6) / m is at most sigma / 3 (three texels per sigma),
 // but never coarser than 32 texels per face, so that a small bright source (the sun) keeps its
 // position within 1/64 of a face. Phong: sigma = 1 / sqrt(n) (cos^n ~ exp(-n theta^2 / 2)); GGX:
-// the Phong exponent of the same width in l, 1 / (2 alpha^2) - 1/2.
+// the Phong exponent of the same width in l, 1 / (2 alpha^2) - 1/2. Irradiance: the 32-texel
+// level (16 moves venice's irradiance by 2.6 %, 32 by 0.08 % from the renderer's own).
 //
 // Cut-off. Phong: only texels with cos^n >= 1e-4 (c >= c_min = 1e-4^(1/n)) count. The
 // normalized lobe's energy beyond that cone is exactly c_min^(n+1) < 1e-4. GGX: the cone in h
 // outside which a fraction kGgxTail = 1e-2 of the distribution D(h) (n.h) dh lies, tan^2 theta_h
 // = alpha^2 (1 / kGgxTail - 1) (GGX's closed-form CDF), doubled in l (n = v = r); GGX's tails
-// are heavy, so 1 % is the price of a windowed integration of bounded cost. Irradiance: the
-// hemisphere (nothing is cut). Each output texel visits, on each face, only the rows and columns
-// of the cone's bounding box: the extremes of sc = a / c over the cone are where a plane through
-// the face's other axis is tangent to it, a quadratic with a closed-form solution (a cone that
-// crosses a face's plane gets the whole face, and a narrow one that does cannot reach the face).
+// are heavy, so 1 % is the price of a windowed integration of bounded cost (still, roughness 1/7
+// of 256 x 8 costs five times the whole Phong chain: its cone is 0.4 rad wide at the finest level).
+// Irradiance: the hemisphere (nothing is cut). Each output texel visits, on each face, only the
+// rows and columns of the cone's bounding box: the extremes of sc = a / c over the cone are where
+// a plane through the face's other axis is tangent to it, a quadratic with a closed-form solution
+// (a cone that crosses a face's plane gets the whole face, and a narrow one that does cannot reach
+// the face); wide cones also clip each row to the hemisphere (a half-line), and chunks of eight
+// texels wholly outside the cone are skipped. The cosine lobe is linear where it is not clamped:
+// a face wholly in the hemisphere adds r . (its sums of d x radiance x dOmega), exactly the sum
+// of its texels' terms.
 //
 // Normalization. Each output is sum(weight x radiance x dOmega) / sum(weight x dOmega) over the
 // visited texels: a constant environment filters to that constant up to rounding, whatever the
 // cut-off or the level's discretization.
 //
-// cos^n. phongPow computes exp(n ln c) in float with +, -, *, / and exact bit operations: ln by
-// exponent extraction and the atanh series in (m - 1) / (m + 1), m in [sqrt(1/2), sqrt(2)); exp by
-// Cody-Waite reduction and a degree-7 Taylor polynomial. Relative error below 4e-6 inside the
-// cut-off cone (dominated by the rounding of n ln c, at most 9.2 in size).
+// cos^n. phongPow computes exp(n ln c) in float with +, -, *, / and exact bit operations: ln c as
+// 2 atanh((c - 1) / (c + 1)) with as few series terms as keep n ln c within 1e-7 when c_min >=
+// sqrt(1/2) (two at n = 2048), else after taking the exponent apart (m in [sqrt(1/2), sqrt(2)),
+// five terms); exp by Cody-Waite reduction and a degree-7 Taylor polynomial. Relative error below
+// 4e-6 over the cut-off cone (1.6e-6 measured; dominated by the rounding of n ln c, at most 9.2).
+//
+// Kernels. The integration loop is written once on eight-lane vector types and compiled twice: for
+// the x86-64 baseline (SSE2) and with AVX2, chosen at run time (setSimdEnabled(false) forces the
+// baseline). Both do the same IEEE operations in the same order, so they give the same bits.
 //
 // Determinism. Every output texel is computed alone from its own centre's direction, in one fixed
-// order (faces, rows, four-lane chunks whose lane sums are added in lane order into doubles per
-// row), so it is the same bits with any thread count; parallelFor pins the floating-point
+// order (faces, rows, eight-lane chunks whose float lane sums over a face are added in lane order
+// into doubles), so it is the same bits with any thread count; parallelFor pins the floating-point
 // environment, and nothing here calls libm.
 #include "tessera/techniques/env_filter.h"
 
@@ -89,7 +100,9 @@ TESSERA_LANES bool none(v8i mask) {
   return (half[0] | half[1] | half[2] | half[3]) == 0;
 }
 // ceil(p / q) for q > 0.
-inline int32_t ceilDiv(int64_t p, int64_t q) { return int32_t(p >= 0 ? (p + q - 1) / q : -(-p / q)); }
+inline int32_t ceilDiv(int64_t p, int64_t q) {
+  return int32_t(p >= 0 ? (p + q - 1) / q : -(-p / q));
+}
 
 // ln c = 2 atanh t, t = (c - 1) / (c + 1), by Terms terms of the series t + t^3/3 + t^5/5 + ...
 // (c - 1 is exact for c in [1/2, 2]).
@@ -135,7 +148,8 @@ TESSERA_LANES v8f phongPowLanes(v8f c, float n) {
   return expNegative(n * lnc);
 }
 
-// --- The source pyramid ---------------------------------------------------------------------------
+// --- The source pyramid
+// ---------------------------------------------------------------------------
 
 struct SourceLevel {
   int32_t size = 0, stride = 0;
@@ -319,7 +333,8 @@ inline void indexRange(double lo, double hi, int32_t m, int32_t& i0, int32_t& i1
   if (i1 > m - 1) i1 = m - 1;
 }
 
-// --- The lobes ------------------------------------------------------------------------------------
+// --- The lobes
+// ------------------------------------------------------------------------------------
 
 template <int Terms>
 struct PhongLobe {
@@ -427,8 +442,7 @@ glm::vec4 integrateBaseline(const SourceLevel& s, const Cone& cone, glm::dvec3 r
 }
 template <class Lobe>
 __attribute__((target("avx2"))) glm::vec4 integrateAvx2(const SourceLevel& s, const Cone& cone,
-                                                        glm::dvec3 r, const Lobe& lobe,
-                                                        bool clip) {
+                                                        glm::dvec3 r, const Lobe& lobe, bool clip) {
   return integrateBody(s, cone, r, lobe, clip);
 }
 
@@ -440,7 +454,8 @@ auto kernelFor() {
   return avx2 && simdEnabled() ? &integrateAvx2<Lobe> : &integrateBaseline<Lobe>;
 }
 
-// --- Output ---------------------------------------------------------------------------------------
+// --- Output
+// ---------------------------------------------------------------------------------------
 
 using CubeLevels = std::array<std::vector<std::vector<glm::vec4>>, 6>;
 
@@ -633,8 +648,8 @@ TextureCube filterGgx(const TextureCube& radiance, const GgxOptions& options,
                 sum[0] += finest.rw[k], sum[1] += finest.gw[k], sum[2] += finest.bw[k];
                 sum[3] += finest.w[k];
               }
-            return glm::vec4(float(sum[0] / sum[3]), float(sum[1] / sum[3]),
-                             float(sum[2] / sum[3]), 1.0f);
+            return glm::vec4(float(sum[0] / sum[3]), float(sum[1] / sum[3]), float(sum[2] / sum[3]),
+                             1.0f);
           },
           [&](int) { report.faceDone(l); });
       continue;

@@ -47,10 +47,10 @@ Time bestOf(int repeats, const F& f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string path =
-      argc > 1 && argv[1][0] ? argv[1]
-               : std::string(TESSERA_SOURCE_DIR) +
-                     "/scenes/assets/envmaps/venice_sunset_1k/venice_sunset_1k.hdr";
+  const std::string path = argc > 1 && argv[1][0]
+                               ? argv[1]
+                               : std::string(TESSERA_SOURCE_DIR) +
+                                     "/scenes/assets/envmaps/venice_sunset_1k/venice_sunset_1k.hdr";
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
   for (int threads : {2, 1}) {
     setThreadCount(threads);

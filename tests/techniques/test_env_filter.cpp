@@ -119,8 +119,8 @@ const TextureCube& realMap(const std::string& name) {
   static std::map<std::string, TextureCube> cache;
   auto it = cache.find(name);
   if (it == cache.end()) {
-    const std::string path = std::string(TESSERA_SOURCE_DIR) + "/scenes/assets/envmaps/" + name +
-                             "/" + name + ".hdr";
+    const std::string path =
+        std::string(TESSERA_SOURCE_DIR) + "/scenes/assets/envmaps/" + name + "/" + name + ".hdr";
     it = cache.emplace(name, scene::loadEnvironment(path, false).radiance).first;
   }
   return it->second;
@@ -155,7 +155,8 @@ TEST(envFilter, fastPowAgainstExactPow) {
 
 TEST(envFilter, furnace) {
   const glm::vec3 value(0.25f, 1.0f, 3.0f);
-  const TextureCube constant = makeCube(32, [&](int, int32_t, int32_t) { return glm::vec4(value, 1.0f); });
+  const TextureCube constant =
+      makeCube(32, [&](int, int32_t, int32_t) { return glm::vec4(value, 1.0f); });
   const TextureCube phong = env::filterPhong(constant, {32, 6});
   EXPECT_EQ(phong.levels(), 6);
   EXPECT_LT(maxRelativeToConstant(phong, value), 1e-5);
@@ -250,9 +251,10 @@ TEST(envFilter, shIrradianceAgainstBruteForceOnRealMaps) {
           }
         }
     meanRel /= count;
-    std::printf("%s: SH9 vs brute-force irradiance: mean relative %.4f, max relative %.4f, "
-                "max |difference| / bound %.3f\n",
-                name, meanRel, maxRel, maxAbsOverBound);
+    std::printf(
+        "%s: SH9 vs brute-force irradiance: mean relative %.4f, max relative %.4f, "
+        "max |difference| / bound %.3f\n",
+        name, meanRel, maxRel, maxAbsOverBound);
     EXPECT_LT(maxAbsOverBound, 1.0) << name;
   }
 }
@@ -308,10 +310,9 @@ TEST(envFilter, seamsOnSmoothMap) {
   // A map with no edge-hugging point sources: a sky gradient and four broad lights centred on
   // face edges and a corner, so that every level's edges cross structure. The brief's rule on
   // every level of every filter with at least 4 texels per face.
-  const glm::dvec3 lights[4] = {glm::normalize(glm::dvec3(1, 0, 1)),
-                                glm::normalize(glm::dvec3(-1, 1, 0.2)),
-                                glm::normalize(glm::dvec3(1, -1, -1)),
-                                glm::normalize(glm::dvec3(0.1, 0.3, -1))};
+  const glm::dvec3 lights[4] = {
+      glm::normalize(glm::dvec3(1, 0, 1)), glm::normalize(glm::dvec3(-1, 1, 0.2)),
+      glm::normalize(glm::dvec3(1, -1, -1)), glm::normalize(glm::dvec3(0.1, 0.3, -1))};
   const TextureCube source = makeCube(64, [&](int f, int32_t i, int32_t j) {
     const glm::dvec3 d = unitDirection(f, i, j, 64);
     double a = 0.2 + 0.1 * d.y;
@@ -336,7 +337,8 @@ TEST(envFilter, sameBytesWithAnyThreadCountAndEitherKernel) {
   // A small map with structure everywhere (a sum of lobes), so that every sum matters.
   const TextureCube source = makeCube(64, [](int f, int32_t i, int32_t j) {
     const glm::dvec3 d = unitDirection(f, i, j, 64);
-    const double a = 1.0 + 40.0 * exact::pow(std::max(0.0, glm::dot(d, glm::dvec3(0.6, 0.64, 0.48))), 200.0);
+    const double a =
+        1.0 + 40.0 * exact::pow(std::max(0.0, glm::dot(d, glm::dvec3(0.6, 0.64, 0.48))), 200.0);
     return glm::vec4(float(a), float(0.5 + 0.5 * d.y), float(f + 1) * 0.1f, 1.0f);
   });
   const int saved = threadCount();
