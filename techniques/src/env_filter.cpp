@@ -19,8 +19,12 @@
 // normalized lobe's energy beyond that cone is exactly c_min^(n+1) < 1e-4. GGX: the cone in h
 // outside which a fraction kGgxTail = 1e-2 of the distribution D(h) (n.h) dh lies, tan^2 theta_h
 // = alpha^2 (1 / kGgxTail - 1) (GGX's closed-form CDF), doubled in l (n = v = r); GGX's tails
-// are heavy, so 1 % is the price of a windowed integration of bounded cost (still, roughness 1/7
-// of 256 x 8 costs five times the whole Phong chain: its cone is 0.4 rad wide at the finest level).
+// are heavy, so 1 % is the price of a windowed integration of bounded cost. That cone is wide
+// (0.4 rad at roughness 1/7) but the tail is smooth: beyond 4 sigma it is integrated in rings of
+// doubling radius, each from the coarsest level with three texels per theta / 4 (the scale over
+// which D changes there), half the time of one level for all of it; on venice the rings move the
+// result by 0.08 % at the 99th percentile and 3 % at most (next to the sun), 5e-4 of each level's
+// largest value.
 // Irradiance: the hemisphere (nothing is cut). Each output texel visits, on each face, only the
 // rows and columns of the cone's bounding box: the extremes of sc = a / c over the cone are where
 // a plane through the face's other axis is tangent to it, a quadratic with a closed-form solution
@@ -350,8 +354,8 @@ struct PhongLobe {
 // denominator (1 - x) + x alpha^2 is written so that 1 - c is exact near the peak.
 struct GgxLobe {
   static constexpr bool linear = false;
-  float cMin, alpha2;
-  TESSERA_LANES v8i inside(v8f c) const { return c >= splat(cMin); }
+  float cMin, cMax, alpha2;  // the ring cMin <= c < cMax
+  TESSERA_LANES v8i inside(v8f c) const { return (c >= splat(cMin)) & (c < splat(cMax)); }
   TESSERA_LANES v8f weight(v8f c) const {
     const v8f d = 0.5f * (1.0f - c) + (0.5f * (1.0f + c)) * alpha2;
     return c / (d * d);
@@ -364,9 +368,10 @@ struct CosineLobe {
   TESSERA_LANES v8f weight(v8f c) const { return c; }
 };
 
+// The sums of weight x (radiance, 1) x dOmega over the texels inside the lobe (see normalized).
 template <class Lobe>
-TESSERA_LANES glm::vec4 integrateBody(const SourceLevel& s, const Cone& cone, glm::dvec3 r,
-                                      const Lobe& lobe, bool clipRowsToHemisphere) {
+TESSERA_LANES glm::dvec4 integrateBody(const SourceLevel& s, const Cone& cone, glm::dvec3 r,
+                                       const Lobe& lobe, bool clipRowsToHemisphere) {
   const int32_t m = s.size;
   const v8f rx = splat(float(r.x)), ry = splat(float(r.y)), rz = splat(float(r.z));
   const v8i laneIndex = {0, 1, 2, 3, 4, 5, 6, 7};
@@ -431,18 +436,23 @@ TESSERA_LANES glm::vec4 integrateBody(const SourceLevel& s, const Cone& cone, gl
       sum[3] += double(aw[l]);
     }
   }
-  if (!(sum[3] > 0.0)) return glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-  return glm::vec4(float(sum[0] / sum[3]), float(sum[1] / sum[3]), float(sum[2] / sum[3]), 1.0f);
+  return glm::dvec4(sum[0], sum[1], sum[2], sum[3]);
+}
+
+glm::vec4 normalized(glm::dvec4 sum) {
+  if (!(sum.w > 0.0)) return glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  return glm::vec4(float(sum.x / sum.w), float(sum.y / sum.w), float(sum.z / sum.w), 1.0f);
 }
 
 template <class Lobe>
-glm::vec4 integrateBaseline(const SourceLevel& s, const Cone& cone, glm::dvec3 r, const Lobe& lobe,
-                            bool clip) {
+glm::dvec4 integrateBaseline(const SourceLevel& s, const Cone& cone, glm::dvec3 r, const Lobe& lobe,
+                             bool clip) {
   return integrateBody(s, cone, r, lobe, clip);
 }
 template <class Lobe>
-__attribute__((target("avx2"))) glm::vec4 integrateAvx2(const SourceLevel& s, const Cone& cone,
-                                                        glm::dvec3 r, const Lobe& lobe, bool clip) {
+__attribute__((target("avx2"))) glm::dvec4 integrateAvx2(const SourceLevel& s, const Cone& cone,
+                                                         glm::dvec3 r, const Lobe& lobe,
+                                                         bool clip) {
   return integrateBody(s, cone, r, lobe, clip);
 }
 
@@ -602,7 +612,8 @@ TextureCube filterPhong(const TextureCube& radiance, const PhongOptions& options
       forEachTexel(
           out, l, n,
           [&](int f, int32_t i, int32_t j) {
-            return integrate(src, cone, unitTexelDirection(f, i, j, n), lobe, cMin < 0.7);
+            return normalized(
+                integrate(src, cone, unitTexelDirection(f, i, j, n), lobe, cMin < 0.7));
           },
           [&](int) { report.faceDone(l); });
     });
@@ -654,19 +665,44 @@ TextureCube filterGgx(const TextureCube& radiance, const GgxOptions& options,
           [&](int) { report.faceDone(l); });
       continue;
     }
-    // The cone in l holding all but kGgxTail of the distribution: theta_l = 2 theta_h, with
-    // cos(2 theta_h) = (1 - T^2) / (1 + T^2), T = tan theta_h.
+    // The cone in l holding all but kGgxTail of the distribution: theta_l = 2 theta_h, T^2 =
+    // tan^2 theta_h = alpha^2 (1 / kGgxTail - 1); at most the hemisphere.
     const double t2 = alpha * alpha * (1.0 / kGgxTail - 1.0);
-    const double cMin = (1.0 - t2) / (1.0 + t2);
-    const Cone cone{cMin, cMin > 0.0 ? __builtin_sqrt(1.0 - cMin * cMin) : 1.0};
-    const GgxLobe lobe{float(std::max(cMin, 0.0)), float(alpha * alpha)};
-    const auto integrate = kernelFor<GgxLobe>();
+    const double thetaCut = std::min(0.5 * kPi, 2.0 * exact::atan(__builtin_sqrt(t2)));
     const double nEquivalent = std::max(1.0, 0.5 / (alpha * alpha) - 0.5);
-    const SourceLevel& src = sourceFor(pyramid, 1.0 / __builtin_sqrt(nEquivalent));
+    const double sigma = 1.0 / __builtin_sqrt(nEquivalent);
+    // Rings: the core (4 sigma) from the level of three texels per sigma, then rings of doubling
+    // radius, each from the coarsest level with three texels per theta / 4 at its inner radius
+    // (the scale over which GGX's tail changes); neighbours on one level merged.
+    struct Ring {
+      GgxLobe lobe;
+      Cone cone;
+      const SourceLevel* source;
+    };
+    std::vector<Ring> rings;
+    for (double lo = 0.0; lo < thetaCut;) {
+      const double hi = std::min(thetaCut, std::max(4.0 * sigma, 2.0 * lo));
+      const SourceLevel* src = &sourceFor(pyramid, std::max(sigma, lo * (3.0 / 12.0)));
+      const double cLo = hi >= 0.5 * kPi ? 0.0 : exact::cos(hi);
+      const float cHi = lo == 0.0 ? 2.0f : float(exact::cos(lo));
+      if (!rings.empty() && rings.back().source == src) {
+        rings.back().lobe.cMin = float(cLo);
+        rings.back().cone = {cLo, __builtin_sqrt(1.0 - cLo * cLo)};
+      } else {
+        rings.push_back(
+            {{float(cLo), cHi, float(alpha * alpha)}, {cLo, __builtin_sqrt(1.0 - cLo * cLo)}, src});
+      }
+      lo = hi;
+    }
+    const auto integrate = kernelFor<GgxLobe>();
     forEachTexel(
         out, l, n,
         [&](int f, int32_t i, int32_t j) {
-          return integrate(src, cone, unitTexelDirection(f, i, j, n), lobe, cMin < 0.7);
+          const glm::dvec3 r = unitTexelDirection(f, i, j, n);
+          glm::dvec4 sum(0.0);
+          for (const Ring& ring : rings)
+            sum += integrate(*ring.source, ring.cone, r, ring.lobe, ring.cone.cosAngle < 0.7);
+          return normalized(sum);
         },
         [&](int) { report.faceDone(l); });
   }
@@ -687,7 +723,8 @@ TextureCube filterIrradiance(const TextureCube& radiance, int32_t size, const Pr
   forEachTexel(
       out, 0, size,
       [&](int f, int32_t i, int32_t j) {
-        return integrate(src, hemisphere, unitTexelDirection(f, i, j, size), CosineLobe{}, true);
+        return normalized(
+            integrate(src, hemisphere, unitTexelDirection(f, i, j, size), CosineLobe{}, true));
       },
       [&](int) { report.faceDone(0); });
   return toCube(out, size);
