@@ -174,12 +174,14 @@ struct SourceLevel {
 std::vector<double> faceSolidAngles(int32_t m) {
   std::vector<double> F(size_t(m + 1) * size_t(m + 1));
   const double inv = 2.0 / double(m);
-  for (int32_t j = 0; j <= m; ++j)
+  parallelFor(size_t(m + 1), [&](size_t row) {
+    const int32_t j = int32_t(row);
     for (int32_t i = 0; i <= m; ++i) {
       const double x = double(i) * inv - 1.0, y = double(j) * inv - 1.0;
       F[size_t(j) * size_t(m + 1) + size_t(i)] =
           exact::atan2(x * y, __builtin_sqrt(x * x + y * y + 1.0));
     }
+  });
   std::vector<double> omega(size_t(m) * size_t(m));
   auto at = [&](int32_t i, int32_t j) { return F[size_t(j) * size_t(m + 1) + size_t(i)]; };
   for (int32_t j = 0; j < m; ++j)
