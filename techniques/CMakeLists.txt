@@ -42,6 +42,9 @@ add_library(tessera_techniques STATIC
   ${_tessera_glsl_cpp}
 )
 add_library(tessera::techniques ALIAS tessera_techniques)
+# The pre-filters' kernels use eight-lane vector types, all inlined into their two builds
+# (baseline and AVX2): GCC's note that AVX arguments change the ABI does not apply to them.
+set_source_files_properties(src/env_filter.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 target_include_directories(tessera_techniques PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

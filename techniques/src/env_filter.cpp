@@ -75,7 +75,7 @@ namespace {
 // the same order, so they give the same bits (no FMA: the build disables contraction). Every
 // function taking these types is inlined into the two kernels, so no value crosses an ABI
 // boundary and GCC's -Wpsabi note about AVX arguments does not apply.
-#pragma GCC diagnostic ignored "-Wpsabi"  // for this file: templates instantiate at its end
+// (-Wno-psabi for this file: techniques/CMakeLists.txt.)
 constexpr int kLanes = 8;
 using v8f = float __attribute__((vector_size(32)));
 using v8i = int32_t __attribute__((vector_size(32)));

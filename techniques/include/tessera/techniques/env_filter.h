@@ -21,7 +21,7 @@
 //               the 1 % left out is renormalized away). Level 0 (roughness 0, a mirror) is the
 //               solid-angle-weighted mean of the source texels inside each output texel.
 //   irradiance  (1 / pi) integral L(w) max(0, n.w) dw for every n: the Lambertian diffuse term
-//               (albedo x this).
+//               (albedo x this), by brute force over the source's 32-texel level.
 //   sh          the nine spherical-harmonic coefficients of the radiance (bands 0..2) and the
 //               irradiance they give (Ramamoorthi and Hanrahan 2001).
 #pragma once
@@ -66,7 +66,9 @@ TextureCube filterIrradiance(const TextureCube& radiance, int32_t size = 64,
                              const Progress& progress = {});
 
 /// Nine RGB coefficients of the radiance, in the order (l, m) = (0,0), (1,-1), (1,0), (1,1),
-/// (2,-2), (2,-1), (2,0), (2,1), (2,2), with the real basis of Ramamoorthi and Hanrahan.
+/// (2,-2), (2,-1), (2,0), (2,1), (2,2), with the real basis of Ramamoorthi and Hanrahan (their
+/// eq. 3 on world x, y, z: Y_1,-1 = 0.4886 y, Y_1,0 = 0.4886 z, Y_2,0 = 0.3154 (3 z^2 - 1), ...),
+/// projected from level 0 with exact texel solid angles.
 struct SphericalHarmonics9 {
   std::array<glm::dvec3, 9> c{};
 };
@@ -79,7 +81,7 @@ TextureCube irradianceCubeSH9(const SphericalHarmonics9& sh, int32_t size = 64);
 /// The split-sum's BRDF table (Karis 2013): texel (i, j) at n.v = (i + 0.5) / size, roughness =
 /// (j + 0.5) / size holds the scale (R) and bias (G) of F0 in the specular term. RGBA32F. GGX with
 /// alpha = roughness^2 and Smith-Schlick G (k = alpha / 2), importance sampled with 1024
-/// Hammersley points (error about 1e-3).
+/// Hammersley points (within 3e-3 of a fine midpoint quadrature: the test).
 Texture2D brdfLut(int32_t size = 64);
 
 namespace detail {
