@@ -31,8 +31,10 @@
 // (a cone that crosses a face's plane gets the whole face, and a narrow one that does cannot reach
 // the face); wide cones also clip each row to the hemisphere (a half-line), and chunks of eight
 // texels wholly outside the cone are skipped. The cosine lobe is linear where it is not clamped:
-// a face wholly in the hemisphere adds r . (its sums of d x radiance x dOmega), exactly the sum
-// of its texels' terms.
+// a face wholly in the hemisphere adds r . (its sums of d x radiance x dOmega), and a row that
+// the hemisphere's boundary crosses adds r . (a difference of two running sums along the row),
+// exactly the sum of its texels' terms (detail::filterIrradianceTexelByTexel adds them one by
+// one, the reference the test compares with).
 //
 // Normalization. Each output is sum(weight x radiance x dOmega) / sum(weight x dOmega) over the
 // visited texels: a constant environment filters to that constant up to rounding, whatever the
@@ -344,7 +346,6 @@ inline void indexRange(double lo, double hi, int32_t m, int32_t& i0, int32_t& i1
 
 template <int Terms>
 struct PhongLobe {
-  static constexpr bool linear = false;
   float cMin, n;
   TESSERA_LANES v8i inside(v8f c) const { return c >= splat(cMin); }
   TESSERA_LANES v8f weight(v8f c) const {
@@ -355,7 +356,6 @@ struct PhongLobe {
 // D_GGX(h) (n.l) with (n.h)^2 = (1 + c) / 2, constant factors left out (they cancel): the
 // denominator (1 - x) + x alpha^2 is written so that 1 - c is exact near the peak.
 struct GgxLobe {
-  static constexpr bool linear = false;
   float cMin, cMax, alpha2;  // the ring cMin <= c < cMax
   TESSERA_LANES v8i inside(v8f c) const { return (c >= splat(cMin)) & (c < splat(cMax)); }
   TESSERA_LANES v8f weight(v8f c) const {
@@ -365,7 +365,6 @@ struct GgxLobe {
 };
 
 struct CosineLobe {
-  static constexpr bool linear = true;  // a face wholly in the hemisphere is r . its moments
   TESSERA_LANES v8i inside(v8f c) const { return c > v8f{}; }
   TESSERA_LANES v8f weight(v8f c) const { return c; }
 };
@@ -380,18 +379,6 @@ TESSERA_LANES glm::dvec4 integrateBody(const SourceLevel& s, const Cone& cone, g
   double sum[4] = {0.0, 0.0, 0.0, 0.0};
   for (int f = 0; f < 6; ++f) {
     const glm::dvec3 local = faceLocal(f, r);
-    if constexpr (Lobe::linear) {
-      // The face's corners (+-1, +-1, 1) all well inside the hemisphere: so is every texel
-      // centre, and sum c_k e_k = r . sum d_k e_k.
-      const double lowest = local.z - std::abs(local.x) - std::abs(local.y);
-      if (lowest > 1e-5) {
-        const std::array<double, 12>& mo = s.moments[size_t(f)];
-        for (int q = 0; q < 4; ++q)
-          sum[q] += r.x * mo[size_t(q)] + r.y * mo[size_t(4 + q)] + r.z * mo[size_t(8 + q)];
-        continue;
-      }
-      if (local.z + std::abs(local.x) + std::abs(local.y) <= 0.0) continue;  // wholly behind
-    }
     double sLo, sHi, tLo, tHi;
     if (!coneExtent(cone, local.x, local.z, sLo, sHi)) continue;
     if (!coneExtent(cone, local.y, local.z, tLo, tHi)) continue;
@@ -711,26 +698,117 @@ TextureCube filterGgx(const TextureCube& radiance, const GgxOptions& options,
   return toCube(out, options.size);
 }
 
-TextureCube filterIrradiance(const TextureCube& radiance, int32_t size, const Progress& progress) {
-  checkInput("filterIrradiance", radiance);
-  checkSize("filterIrradiance", size);
+namespace {
+
+// Per row of each face, the running sums of d x (rw, gw, bw, w) (the moments' layout): entry i
+// sums the row's texels before i.
+std::vector<double> rowPrefixSums(const SourceLevel& s) {
+  const int32_t m = s.size;
+  std::vector<double> prefix(size_t(6) * size_t(m) * size_t(m + 1) * 12, 0.0);
+  parallelFor(size_t(6) * size_t(m), [&](size_t row) {
+    double* p = &prefix[row * size_t(m + 1) * 12];
+    const size_t base = s.index(int(row / size_t(m)), int32_t(row % size_t(m)), 0);
+    for (int32_t i = 0; i < m; ++i, p += 12) {
+      const size_t k = base + size_t(i);
+      const double e[4] = {s.rw[k], s.gw[k], s.bw[k], s.w[k]};
+      const double d[3] = {s.dx[k], s.dy[k], s.dz[k]};
+      for (int a = 0; a < 3; ++a)
+        for (int q = 0; q < 4; ++q) p[12 + 4 * a + q] = p[4 * a + q] + d[a] * e[q];
+    }
+  });
+  return prefix;
+}
+
+// The cosine convolution at r: the sum over the texels with dot(r, d) > 0 of dot(r, d) x (rw, gw,
+// bw, w). The clamped cosine is linear where it is not clamped, so a face wholly in the
+// hemisphere adds r . its moments, and a row crossed by the hemisphere's boundary adds r . (the
+// difference of two running sums) over the texels on the positive side (found in double from
+// the row's line, the same test for every texel).
+glm::dvec4 irradianceSums(const SourceLevel& s, const std::vector<double>& prefix, glm::dvec3 r) {
+  const int32_t m = s.size;
+  double sum[12] = {};
+  for (int f = 0; f < 6; ++f) {
+    const glm::dvec3 local = faceLocal(f, r);
+    const double lowest = local.z - std::abs(local.x) - std::abs(local.y);
+    if (lowest > 1e-5) {  // every corner (+-1, +-1, 1), so every texel, well inside
+      for (size_t q = 0; q < 12; ++q) sum[q] += s.moments[size_t(f)][q];
+      continue;
+    }
+    if (local.z + std::abs(local.x) + std::abs(local.y) <= 0.0) continue;  // wholly behind
+    for (int32_t j = 0; j < m; ++j) {
+      const double t = (2.0 * double(j) + 1.0) / double(m) - 1.0;
+      const double rest = local.y * t + local.z;
+      auto positive = [&](int32_t i) {
+        return local.x * ((2.0 * double(i) + 1.0) / double(m) - 1.0) + rest > 0.0;
+      };
+      int32_t a = 0, b = m;  // texels [a, b)
+      if (local.x == 0.0) {
+        if (rest <= 0.0) continue;
+      } else {
+        // The crossing, then moved onto the first texel of the other side by the test itself.
+        const double k = ((-rest / local.x + 1.0) * double(m) - 1.0) * 0.5;
+        int32_t c = k < 0.0 ? 0 : (k > double(m) ? m : int32_t(k));
+        if (local.x > 0.0) {  // positive beyond the crossing
+          while (c > 0 && positive(c - 1)) --c;
+          while (c < m && !positive(c)) ++c;
+          a = c;
+        } else {  // positive before it
+          while (c > 0 && !positive(c - 1)) --c;
+          while (c < m && positive(c)) ++c;
+          b = c;
+        }
+      }
+      if (a >= b) continue;
+      const double* row = &prefix[(size_t(f) * size_t(m) + size_t(j)) * size_t(m + 1) * 12];
+      for (size_t q = 0; q < 12; ++q) sum[q] += row[size_t(b) * 12 + q] - row[size_t(a) * 12 + q];
+    }
+  }
+  glm::dvec4 e;
+  for (int q = 0; q < 4; ++q) e[q] = r.x * sum[q] + r.y * sum[4 + q] + r.z * sum[8 + q];
+  return e;
+}
+
+template <class Sums>
+TextureCube irradianceCube(const TextureCube& radiance, int32_t size, const Progress& progress,
+                           const char* what, const Sums& sums) {
+  checkInput(what, radiance);
+  checkSize(what, size);
   PinnedFloatingPoint pinned;
   std::vector<SourceLevel> pyramid = buildPyramid(radiance, kIrradianceSourceSize);
   const SourceLevel& src = withGeometry(pyramid.back());  // the coarsest of >= 32 texels
   CubeLevels out;
   for (auto& face : out) face.resize(1);
   ProgressByLevel report(progress, size, 1);
-  const Cone hemisphere{0.0, 1.0};
-  const auto integrate = kernelFor<CosineLobe>();
+  const auto sumsAt = sums(src);
   forEachTexel(
       out, 0, size,
       [&](int f, int32_t i, int32_t j) {
-        return normalized(
-            integrate(src, hemisphere, unitTexelDirection(f, i, j, size), CosineLobe{}, true));
+        return normalized(sumsAt(unitTexelDirection(f, i, j, size)));
       },
       [&](int) { report.faceDone(0); });
   return toCube(out, size);
 }
+
+}  // namespace
+
+TextureCube filterIrradiance(const TextureCube& radiance, int32_t size, const Progress& progress) {
+  return irradianceCube(radiance, size, progress, "filterIrradiance", [](const SourceLevel& src) {
+    return [&src, prefix = rowPrefixSums(src)](glm::dvec3 r) {
+      return irradianceSums(src, prefix, r);
+    };
+  });
+}
+
+namespace detail {
+TextureCube filterIrradianceTexelByTexel(const TextureCube& radiance, int32_t size) {
+  return irradianceCube(radiance, size, {}, "filterIrradianceTexelByTexel",
+                        [](const SourceLevel& src) {
+                          return [&src, integrate = kernelFor<CosineLobe>()](glm::dvec3 r) {
+                            return integrate(src, Cone{0.0, 1.0}, r, CosineLobe{}, true);
+                          };
+                        });
+}
+}  // namespace detail
 
 namespace {
 

@@ -306,6 +306,29 @@ TEST(envFilter, seamsOnRealMaps) {
 
 #endif  // TESSERA_HAVE_SCENES
 
+TEST(envFilter, irradianceRowSumsAgainstTexelByTexel) {
+  // The running sums along rows against every texel's term added one by one (the eight-lane
+  // kernel with the cosine lobe): the same sum up to rounding.
+  const TextureCube source = makeCube(64, [](int f, int32_t i, int32_t j) {
+    const glm::dvec3 d = unitDirection(f, i, j, 64);
+    const double sun =
+        500.0 * exact::pow(std::max(0.0, glm::dot(d, glm::dvec3(0.48, 0.6, 0.64))), 4000.0);
+    return glm::vec4(float(0.2 + sun + 0.1 * d.y), float(0.3 + 0.05 * f), float(1.0 + d.x), 1.0f);
+  });
+  const TextureCube fast = env::filterIrradiance(source, 16);
+  const TextureCube reference = env::detail::filterIrradianceTexelByTexel(source, 16);
+  double worst = 0.0;
+  for (int f = 0; f < 6; ++f)
+    for (int32_t j = 0; j < 16; ++j)
+      for (int32_t i = 0; i < 16; ++i)
+        for (int k = 0; k < 3; ++k)
+          worst = std::max(worst, std::abs(double(fast.texel(f, 0, i, j)[k]) /
+                                               double(reference.texel(f, 0, i, j)[k]) -
+                                           1.0));
+  std::printf("irradiance by rows vs texel by texel: max relative difference %.3g\n", worst);
+  EXPECT_LT(worst, 1e-5);
+}
+
 TEST(envFilter, seamsOnSmoothMap) {
   // A map with no edge-hugging point sources: a sky gradient and four broad lights centred on
   // face edges and a corner, so that every level's edges cross structure. The brief's rule on

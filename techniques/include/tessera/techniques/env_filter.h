@@ -88,6 +88,9 @@ namespace detail {
 /// c^n as the Phong filter computes it (float; +, -, *, / and bit operations only, the same bits
 /// on every CPU): relative error below 4e-6 for c in [1e-4^(1/n), 1], n >= 1. For its test.
 float phongPow(float c, float n);
+/// filterIrradiance with every texel's term added one by one (its rows of texels in the eight-lane
+/// kernel): the plain reference for filterIrradiance's sums by rows. For its test.
+TextureCube filterIrradianceTexelByTexel(const TextureCube& radiance, int32_t size = 64);
 }  // namespace detail
 
 }  // namespace tessera::techniques::env
