@@ -704,7 +704,10 @@ namespace {
 // sums the row's texels before i.
 std::vector<double> rowPrefixSums(const SourceLevel& s) {
   const int32_t m = s.size;
-  std::vector<double> prefix(size_t(6) * size_t(m) * size_t(m + 1) * 12, 0.0);
+  // (The texel centres' face coordinates follow the sums.)
+  std::vector<double> prefix(size_t(6) * size_t(m) * size_t(m + 1) * 12 + size_t(m), 0.0);
+  for (int32_t i = 0; i < m; ++i)
+    prefix[prefix.size() - size_t(m) + size_t(i)] = (2.0 * double(i) + 1.0) / double(m) - 1.0;
   parallelFor(size_t(6) * size_t(m), [&](size_t row) {
     double* p = &prefix[row * size_t(m + 1) * 12];
     const size_t base = s.index(int(row / size_t(m)), int32_t(row % size_t(m)), 0);
@@ -727,6 +730,7 @@ std::vector<double> rowPrefixSums(const SourceLevel& s) {
 glm::dvec4 irradianceSums(const SourceLevel& s, const std::vector<double>& prefix, glm::dvec3 r) {
   const int32_t m = s.size;
   double sum[12] = {};
+  const double* centre = &prefix[prefix.size() - size_t(m)];  // (2 i + 1) / m - 1
   for (int f = 0; f < 6; ++f) {
     const glm::dvec3 local = faceLocal(f, r);
     const double lowest = local.z - std::abs(local.x) - std::abs(local.y);
@@ -736,11 +740,8 @@ glm::dvec4 irradianceSums(const SourceLevel& s, const std::vector<double>& prefi
     }
     if (local.z + std::abs(local.x) + std::abs(local.y) <= 0.0) continue;  // wholly behind
     for (int32_t j = 0; j < m; ++j) {
-      const double t = (2.0 * double(j) + 1.0) / double(m) - 1.0;
-      const double rest = local.y * t + local.z;
-      auto positive = [&](int32_t i) {
-        return local.x * ((2.0 * double(i) + 1.0) / double(m) - 1.0) + rest > 0.0;
-      };
+      const double rest = local.y * centre[j] + local.z;
+      auto positive = [&](int32_t i) { return local.x * centre[i] + rest > 0.0; };
       int32_t a = 0, b = m;  // texels [a, b)
       if (local.x == 0.0) {
         if (rest <= 0.0) continue;
