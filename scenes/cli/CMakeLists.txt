@@ -1,4 +1,4 @@
-add_executable(tessera_cli main.cpp diff.cpp)
+add_executable(tessera_cli main.cpp diff.cpp env.cpp)
 if(TARGET tessera_glscene)
   target_link_libraries(tessera_cli PRIVATE tessera_glscene)
   target_compile_definitions(tessera_cli PRIVATE TESSERA_HAVE_GLREF=1)

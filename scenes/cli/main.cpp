@@ -49,6 +49,7 @@
 #endif
 
 #include "diff.h"
+#include "env.h"
 
 using namespace tessera;
 namespace fs = std::filesystem;
@@ -72,6 +73,7 @@ const char* kUsage = R"(usage: tessera render SCENE [options]
        tessera bake normal|horizon|cone|relaxed-cone|distance HEIGHT -o OUT [options]
        tessera diff A B [--mode exact|threshold|ulp|fuzzy] [--tol N] [--ulp N] [--min-match F]
                     [-o DIFF.png] [--json]
+       tessera env convert|filter|sh|info IN [options] [-o OUT]
 
 SCENE is a .gltf or .glb file, or a scene file (.json) that names a glTF file and any of the
 options below (see docs/scenes.md); options on the command line override the scene file's.
@@ -94,6 +96,9 @@ cone is made for (the height map read with GL_LINEAR, the default, or GL_NEAREST
 the bake's time on stdout; --threads N; --quiet.
 `diff` compares two image files like OpenImageIO's idiff: exit 0 when they agree, 3 when they
 do not (tessera diff --help lists its options; docs/image-compare.md).
+`env` converts environment maps between cube (six faces, crosses, strips), lat-long, sphere and
+paraboloid maps, pre-filters them (phong, ggx, irradiance), projects them on spherical harmonics
+and reports what a file holds (tessera env --help; docs/environment-maps.md).
 
 options:
   --size WxH            output size (default 1280x720)
@@ -1186,11 +1191,12 @@ int main(int argc, char** argv) {
     if (cmd == "bake") return runBake(args);
     if (cmd == "compare") return runCompare(args);
     if (cmd == "diff") return runDiff(args);
+    if (cmd == "env") return runEnv(args);
     if (cmd != "render")
       throw UsageError(cmd.empty()
-                           ? "no command (render, compare, diff, defaults, techniques, bake)"
+                           ? "no command (render, compare, diff, env, defaults, techniques, bake)"
                            : "unknown command '" + cmd +
-                                 "' (render, compare, diff, defaults, techniques, bake)");
+                                 "' (render, compare, diff, env, defaults, techniques, bake)");
     const Options o = parseRender(args);
     if (o.help) {
       std::fputs(kUsage, stdout);

@@ -31,6 +31,11 @@ endif()
 # Environment maps: the lat-long mapping, conversion, strip/cross/faces detection and files, the
 # irradiance cube, and the lit technique's background and image-based light against analytic
 # directions.
+tessera_test(test_env_tool test_env_tool.cpp)
+target_link_libraries(test_env_tool PRIVATE tessera_scenes tessera_techniques)
+target_compile_definitions(test_env_tool PRIVATE TESSERA_CLI="$<TARGET_FILE:tessera_cli>")
+add_dependencies(test_env_tool tessera_cli)
+
 tessera_test(test_dynamic_cube test_dynamic_cube.cpp)
 target_link_libraries(test_dynamic_cube PRIVATE tessera_render)
 
