@@ -375,10 +375,11 @@ int filterCommand(const Args& o) {
   noteNonFinite(o, in);
   const bool irradiance = o.filter == "irradiance";
   const int32_t size = o.size > 0 ? o.size : (irradiance ? 64 : 256);
-  // The source as a cube: at the output's size, or the source's own density for irradiance
-  // (its filter picks the levels it reads).
-  const env::EnvMap source =
-      st.run("convert", [&] { return asCube(in.map, irradiance ? 0 : size); });
+  // The source as a cube at the output's size; for irradiance, 128 per face at most (its filter
+  // integrates the source's 32-texel level).
+  const int32_t sourceSize =
+      irradiance ? std::min(128, env::defaultSize(in.map, env::Mapping::cube)) : size;
+  const env::EnvMap source = st.run("convert", [&] { return asCube(in.map, sourceSize); });
   int levels = irradiance ? 1 : o.levels;
   int maxLevels = 1;
   for (int32_t s = size; s > 1; s /= 2) ++maxLevels;
@@ -415,7 +416,10 @@ int shCommand(const Args& o) {
   Stages st(o);
   const env::LoadedEnvMap in = st.run("load", [&] { return loadArg(o); });
   noteNonFinite(o, in);
-  const env::EnvMap source = st.run("convert", [&] { return asCube(in.map, 0); });
+  // 128 texels per face at most: nine smooth basis functions need no more.
+  const env::EnvMap source = st.run("convert", [&] {
+    return asCube(in.map, std::min(128, env::defaultSize(in.map, env::Mapping::cube)));
+  });
   const env::SphericalHarmonics9 sh = st.run("sh", [&] { return env::projectSH9(source.cube); });
   // How far the nine coefficients' irradiance is from the brute-force convolution.
   const int32_t n = 32;
