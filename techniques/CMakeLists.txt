@@ -40,6 +40,7 @@ add_library(tessera_techniques STATIC
   src/mirror.cpp
   src/glass.cpp
   src/diffuse.cpp
+  src/glossy.cpp
   src/envmap.cpp
   src/env_convert.cpp
   src/env_files.cpp

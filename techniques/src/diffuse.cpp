@@ -1,8 +1,10 @@
-// diffuse's registration: the irradiance map of the environment, made once per environment.
+// diffuse's registration: the irradiance map of the environment (env::filterIrradiance, 64 texels
+// per face), made once per environment.
 #include "tessera/techniques/diffuse.h"
 
 #include "env_program.h"
 #include "tessera/raster/pipeline.h"
+#include "tessera/techniques/env_filter.h"
 #include "tessera/techniques/technique.h"
 
 namespace tessera::techniques {
@@ -18,7 +20,14 @@ class DiffuseProgram final : public EnvProgram {
  public:
   DiffuseProgram(const ParameterValues& v, const FrameInputs& frame)
       : EnvProgram("diffuse", frame) {
-    lookUp(frame.environment.irradiance, env::Mapping(v.choice("map")), "irradiance");
+    const std::shared_ptr<const TextureCube> irradiance =
+        deriveFromEnvironment<TextureCube>(frame, "irradiance 64", [&] {
+          env::Progress progress;
+          if (frame.progress)
+            progress = [&](double f) { frame.progress("irradiance of the environment", f); };
+          return env::filterIrradiance(*frame.environment.radiance, 64, progress);
+        });
+    lookUp(irradiance.get(), env::Mapping(v.choice("map")), "irradiance 64", irradiance);
     u_.irradiance = env();
   }
   DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,

@@ -16,6 +16,7 @@ const Technique& emnmTechnique();
 const Technique& mirrorTechnique();
 const Technique& glassTechnique();
 const Technique& diffuseTechnique();
+const Technique& glossyTechnique();
 const Technique& parallaxTechnique();
 const Technique& offsetLimitedTechnique();
 const Technique& pomTechnique();
@@ -34,14 +35,23 @@ struct Registry {
   std::vector<const Technique*> all;
   Registry() {
     all = {
-        &litTechnique(),           &toonTechnique(),
-        &normalMapTechnique(),     &emnmTechnique(),
-        &mirrorTechnique(),        &glassTechnique(),
-        &diffuseTechnique(),       &horizonTechnique(),
-        &parallaxTechnique(),      &offsetLimitedTechnique(),
-        &pomTechnique(),           &reliefTechnique(),
-        &reliefPrewarpTechnique(), &dualDepthReliefTechnique(),
-        &coneTechnique(),          &relaxedConeTechnique(),
+        &litTechnique(),
+        &toonTechnique(),
+        &normalMapTechnique(),
+        &emnmTechnique(),
+        &mirrorTechnique(),
+        &glassTechnique(),
+        &diffuseTechnique(),
+        &glossyTechnique(),
+        &horizonTechnique(),
+        &parallaxTechnique(),
+        &offsetLimitedTechnique(),
+        &pomTechnique(),
+        &reliefTechnique(),
+        &reliefPrewarpTechnique(),
+        &dualDepthReliefTechnique(),
+        &coneTechnique(),
+        &relaxedConeTechnique(),
         &sphereTraceTechnique(),
     };
   }

@@ -166,3 +166,27 @@ TEST(DiffuseLlvmpipe, HelmetAndNormalMapsUnderTheIrradiance) {
   EXPECT_GE(c.fraction1(), 0.99);
   EXPECT_GE(c.fraction4(), 0.999);
 }
+
+// The Phong pre-filter (env::filterPhong, 256 texels, 8 levels) is made once and kept with the
+// environment: the tessera renderer and SceneGL's own renderer share it, and both upload the same
+// texels. textureLod at a uniform level: no LOD to differ on, and float texels filtered at full
+// precision. Measured: UvSphere exponent 64 and map=latlong exponent 20: 100% within 1/255
+// (largest 0.0/255, mean 3e-7); FlightHelmet exponent 500: 100% (largest 0.2/255, mean 5e-7).
+TEST(GlossyLlvmpipe, PhongLobesOfTheSunset) {
+  GL_OR_SKIP(gl);
+  const Scene sphere = loadGltf(kSource + "/scenes/generated/UvSphere.gltf");
+  const Agreement a = compare(*gl, sphere, settings("glossy"), "UvSphere, exponent 64");
+  EXPECT_GE(a.fraction1(), 0.9999);
+  EXPECT_GE(a.fraction4(), 0.9999);
+  EXPECT_LT(a.meanDiff, 1e-5);
+  const Scene helmet = loadGltf(kAssets + "/models/FlightHelmet/FlightHelmet.gltf");
+  RenderSettings rs = settings("glossy");
+  rs.params = {{"exponent", "500"}};
+  const Agreement b = compare(*gl, helmet, rs, "FlightHelmet, exponent 500");
+  EXPECT_GE(b.fraction1(), 0.9999);
+  EXPECT_GE(b.fraction4(), 0.9999);
+  rs.params = {{"exponent", "20"}, {"map", "latlong"}};
+  const Agreement c = compare(*gl, sphere, rs, "UvSphere, exponent 20, map=latlong");
+  EXPECT_GE(c.fraction1(), 0.9999);
+  EXPECT_GE(c.fraction4(), 0.9999);
+}

@@ -10,7 +10,9 @@
 
 #include "tessera/raster/fragment.h"
 #include "tessera/techniques/diffuse.h"
+#include "tessera/techniques/env_filter.h"
 #include "tessera/techniques/glass.h"
+#include "tessera/techniques/glossy.h"
 #include "tessera/techniques/mirror.h"
 #include "tessera/techniques/technique.h"
 
@@ -87,7 +89,7 @@ void expectColor(glm::vec4 got, glm::vec4 want, float tolerance = 1e-5f) {
 // The four are registered with their GLSL (envmap.glsl's lookups resolved into it), need an
 // environment, and take map= as a choice by name; glass's fresnel= too.
 TEST(EnvironmentTechniques, RegisteredWithChoices) {
-  for (const char* name : {"mirror", "glass", "diffuse"}) {
+  for (const char* name : {"mirror", "glass", "diffuse", "glossy"}) {
     const Technique* t = findTechnique(name);
     ASSERT_NE(t, nullptr) << name;
     EXPECT_EQ(t->needs.environment, Needs::Environment::required) << name;
@@ -260,4 +262,45 @@ TEST(DiffuseFunctor, AlbedoTimesTheIrradianceAtTheNormal) {
   m.baseColorFactor = {0.5f, 0.25f, 0.75f, 1.0f};
   expectColor(shade(diffuse::FS{&m, &u}, at({0, 3, 0})), {0.0f, 0.0f, 0.75f, 1.0f});
   expectColor(shadeBackFace(diffuse::FS{&m, &u}, at({0, 3, 0})), {0.5f, 0.25f, 0.0f, 1.0f});
+}
+
+// glossy reads the level it is given, along the mirror's R: level 0 holds the labelled faces,
+// level 1 one grey; a fractional level blends the two (trilinear).
+TEST(GlossyFunctor, ReadsTheGivenLevelAlongR) {
+  std::array<std::vector<std::vector<glm::vec4>>, 6> levels;
+  const glm::vec4 grey(0.5f, 0.5f, 0.5f, 1.0f);
+  for (int f = 0; f < 6; ++f)
+    levels[size_t(f)] = {std::vector<glm::vec4>(16 * 16, kFace[f]),
+                         std::vector<glm::vec4>(8 * 8, grey)};
+  const TextureCube cube = TextureCube::fromLevels(Format::rgba32Float, levels, 16);
+  glossy::Uniforms u;
+  u.phong = bind(cube);
+  u.viewer.eye = {-3, 0, 1};
+  expectColor(shade(glossy::FS{&u}, at({0, 0, 1})), kFace[0]);  // +X, as the mirror
+  u.level = 1.0f;
+  expectColor(shade(glossy::FS{&u}, at({0, 0, 1})), grey);
+  u.level = 0.25f;
+  expectColor(shade(glossy::FS{&u}, at({0, 0, 1})), glm::mix(kFace[0], grey, 0.25f));
+}
+
+// Furnace through the whole chain: the Phong pre-filter of a constant environment is that
+// constant at every level (its lobes are normalized), so glossy shows it at any exponent.
+TEST(GlossyFunctor, ConstantEnvironmentThroughThePreFilter) {
+  const glm::vec4 c(0.5f, 0.25f, 2.0f, 1.0f);
+  const TextureCube constant = constantCube(c);
+  env::PhongOptions o;
+  o.size = 16;
+  o.levels = 4;
+  const TextureCube phong = env::filterPhong(constant, o);
+  glossy::Uniforms u;
+  u.phong = bind(phong);
+  u.viewer.eye = {0.3f, -2.0f, 1.0f};
+  for (float exponent : {2.0f, 64.0f, 2048.0f}) {
+    u.level = float(env::phongLevel(exponent, o.levels));
+    for (glm::vec3 n : {glm::vec3(0, 0, 1), glm::vec3(1, 2, 3)})
+      expectColor(shade(glossy::FS{&u}, at(n)), c, 1e-3f);
+  }
+  // The levels: n(l) = 2^(10 (1 - l / 3) + 1) for 4 levels, so 2048 is level 0 and 2 level 3.
+  EXPECT_NEAR(env::phongLevel(2048.0, 4), 0.0, 1e-9);
+  EXPECT_NEAR(env::phongLevel(2.0, 4), 3.0, 1e-9);
 }

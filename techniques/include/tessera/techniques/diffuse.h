@@ -2,7 +2,7 @@
 // and Hoffman 1984, "Illumination and reflection maps"; Ramamoorthi and Hanrahan 2001). GLSL
 // twin: diffuse.frag beside this file (vertex shader: lit.vert).
 //
-//   E(n)  = (1 / pi) integral L(w) max(0, dot(n, w)) dw   (the irradiance map: env_filter.h)
+//   E(n)  = (1 / pi) integral L(w) max(0, dot(n, w)) dw   (env::filterIrradiance, 64 per face)
 //   color = albedo * textureLod(irradiance, n, 0)
 // albedo is the material's base colour (factor x baseColorTexture x vertex colour; white without
 // a material), n the shading normal as lit has it (reversed on back faces, normal-mapped). The
