@@ -304,3 +304,33 @@ TEST(GlossyFunctor, ConstantEnvironmentThroughThePreFilter) {
   EXPECT_NEAR(env::phongLevel(2048.0, 4), 0.0, 1e-9);
   EXPECT_NEAR(env::phongLevel(2.0, 4), 3.0, 1e-9);
 }
+
+// What programs derive from an environment is made once and shared: a second program of the same
+// environment gets the same pre-filtered map, without making it again.
+TEST(EnvironmentTechniques, DerivedMapsAreMadeOnce) {
+  DerivedMaps derived;
+  int made = 0;
+  auto make = [&] {
+    ++made;
+    return constantCube(glm::vec4(1.0f));
+  };
+  const std::shared_ptr<const TextureCube> a = derived.get<TextureCube>("phong 16 4", make);
+  const std::shared_ptr<const TextureCube> b = derived.get<TextureCube>("phong 16 4", make);
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_EQ(made, 1);
+  derived.get<TextureCube>("irradiance 64", make);
+  EXPECT_EQ(made, 2);
+  // Through the programs: two diffuse frames and a mirror one on one environment, map=sphere.
+  const TextureCube radiance = constantCube(glm::vec4(0.5f));
+  FrameInputs frame;
+  DerivedMaps kept;
+  frame.environment = {&radiance, &radiance, &kept};
+  for (const char* name : {"diffuse", "diffuse", "mirror"}) {
+    const Technique& t = *findTechnique(name);
+    t.create(parseParameters(t, {{"map", "sphere"}}, true), frame);
+  }
+  EXPECT_EQ(kept.size(), 3u);
+  EXPECT_TRUE(kept.has("irradiance 64"));
+  EXPECT_TRUE(kept.has("irradiance 64 as sphere"));
+  EXPECT_TRUE(kept.has("radiance as sphere"));
+}

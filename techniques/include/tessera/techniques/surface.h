@@ -94,9 +94,17 @@ class DerivedMaps {
     if (!slot) slot = std::make_shared<const M>(make());
     return std::static_pointer_cast<const M>(slot);
   }
+  bool has(const std::string& key) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return maps_.count(key) != 0;
+  }
+  size_t size() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return maps_.size();
+  }
 
  private:
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<const void>> maps_;
 };
 
