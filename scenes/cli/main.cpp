@@ -41,6 +41,7 @@
 #include "tessera/shading/sampler.h"
 #include "tessera/shading/texture.h"
 #include "tessera/techniques/bake.h"
+#include "tessera/techniques/envmap.h"
 #include "tessera/techniques/technique.h"
 #if TESSERA_HAVE_GLREF
 #include "tessera/glref/compare_scene.h"
@@ -112,12 +113,14 @@ options:
   --cull none|back|front   face culling (default: from each material's doubleSided)
   --linear              no sRGB anywhere: 8-bit textures are UNORM data, views write UNORM
   --view NAME           uv, normal, depth, primitive, lod, basecolor, overdraw, wireframe
-  --technique NAME      shading when no view is given (default lit)
+  --technique NAME      shading when no view is given (default lit; pbr with --env)
   --param key=value     technique parameter, repeatable (tessera techniques lists them)
   --exposure EV         exposure for PNG output of float images (default 0)
-  --env PATH            environment map for the lit technique: background and light. A lat-long
-                        image (2:1, HDR/EXR/LDR), a vertical strip (1:6), a horizontal cross
-                        (4:3), or six faces px,nx,py,ny,pz,nz (+X,-X,+Y,-Y,+Z,-Z) comma-separated
+  --env PATH            environment map: background and light. A lat-long image (2:1, HDR/EXR/
+                        LDR), a sphere map (1:1), a cross (4:3 or 3:4), a strip (1:6 or 6:1), or
+                        six faces px,nx,py,ny,pz,nz (+X,-X,+Y,-Y,+Z,-Z) comma-separated
+  --env-from MAPPING    what a single --env image is when its shape is ambiguous: latlong,
+                        paraboloid (a 2:1 pair), sphere or cube (docs/environment-maps.md)
   --displace PATH       height map (R, 0..1 linear; PNG 8/16-bit, EXR, ...) at TEXCOORD_0: moves
                         every primitive with NORMAL and TEXCOORD_0 along its normal
   --displace-scale S    object-space units per unit of height (default 0.1)
@@ -154,6 +157,8 @@ struct Options {
   bool scalar = false;
   bool help = false;
   std::string env;
+  std::optional<techniques::env::Mapping> envFrom;  // --env-from
+  bool techniqueGiven = false;
   std::string displace;
   bool subdivideGiven = false;
   std::optional<std::array<int, 2>> pixel;  // --pixel: trace this pixel's history
@@ -269,6 +274,7 @@ void applyOption(Options& o, const std::vector<std::string>& args, size_t& i) {
     o.settings.view = *view;
   } else if (a == "--technique") {
     o.settings.technique = value();
+    o.techniqueGiven = true;
   } else if (a == "--param") {
     const std::string v = value();
     const size_t eq = v.find('=');
@@ -293,6 +299,12 @@ void applyOption(Options& o, const std::vector<std::string>& args, size_t& i) {
     o.json = true;
   } else if (a == "--scalar") {
     o.scalar = true;
+  } else if (a == "--env-from") {
+    const std::string v = value();
+    o.envFrom = techniques::env::parseMapping(v);
+    if (!o.envFrom)
+      throw UsageError("--env-from: unknown mapping '" + v +
+                       "' (cube, latlong, sphere, paraboloid)");
   } else if (a == "--env") {
     o.env = value();
     try {
@@ -401,8 +413,8 @@ void applySceneFile(Options& o, const std::string& path) {
     } else if (k == "description") {
       continue;
     } else if (k == "size" || k == "view" || k == "technique" || k == "convention" || k == "cull" ||
-               k == "exposure" || k == "fov" || k == "near" || k == "far" || k == "camera" ||
-               k == "displace-scale" || k == "displace-bias" || k == "subdivide" ||
+               k == "env-from" || k == "exposure" || k == "fov" || k == "near" || k == "far" ||
+               k == "camera" || k == "displace-scale" || k == "displace-bias" || k == "subdivide" ||
                k == "subdivide-max-depth" || k == "subdivide-max-triangles") {
       args = {"--" + k, text()};
     } else if (k == "displace") {
@@ -515,6 +527,8 @@ Options parseRender(const std::vector<std::string>& args) {
   if (o.settings.camera.zNear && o.settings.camera.zFar &&
       !(*o.settings.camera.zNear < *o.settings.camera.zFar))
     throw UsageError("--near must be less than --far");
+  // With an environment, pbr is the default (lit's image-based light is the short version).
+  if (!o.techniqueGiven && !o.env.empty()) o.settings.technique = "pbr";
   if (o.settings.view == scene::View::shaded) {
     const techniques::Technique* t = techniques::findTechnique(o.settings.technique);
     if (!t)
@@ -649,8 +663,8 @@ scene::RenderSettings loadSettings(const Options& o) {
   }
   // The environment lights the lit technique; views do not use it (and it is not loaded).
   if (!o.env.empty() && settings.view == scene::View::shaded)
-    settings.environment =
-        std::make_shared<const scene::Environment>(scene::loadEnvironment(o.env, settings.linear));
+    settings.environment = std::make_shared<const scene::Environment>(
+        scene::loadEnvironment(o.env, settings.linear, o.envFrom));
   return settings;
 }
 

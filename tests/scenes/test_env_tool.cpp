@@ -235,3 +235,58 @@ TEST(EnvTool, BadInputIsRefusedWithTheRightStatusAndNoOutput) {
   EXPECT_EQ(filesIn(dir.path), (std::vector<std::string>{"odd.exr", "rect.exr", "small-latlong.exr",
                                                          "sq4.exr", "sq8.exr"}));
 }
+
+TEST(EnvTool, RenderReadsEveryMappingWithEnvFrom) {
+  // The same environment as a lat-long image and as a paraboloid pair (2:1 too, so --env-from
+  // must say which): the two renders' backgrounds agree; read as lat-long, the pair does not.
+  TempDir dir;
+  const std::string latlong = dir / "v-latlong.exr", pair = dir / "v-paraboloid.exr";
+  const std::string sphere = dir / "v-sphere.exr";
+  ASSERT_EQ(
+      runTessera({"env", "convert", kVenice, "--to", "latlong", "--size", "128", "-o", latlong})
+          .status,
+      0);
+  ASSERT_EQ(
+      runTessera({"env", "convert", kVenice, "--to", "paraboloid", "--size", "128", "-o", pair})
+          .status,
+      0);
+  ASSERT_EQ(runTessera({"env", "convert", kVenice, "--to", "sphere", "--size", "256", "-o", sphere})
+                .status,
+            0);
+  const std::string scene = std::string(TESSERA_SOURCE_DIR) + "/scenes/generated/UvSphere.gltf";
+  auto render = [&](const std::string& env, std::vector<std::string> extra,
+                    const std::string& out) {
+    std::vector<std::string> args = {
+        "render", scene,       "--technique",       "lit",     "--size", "96x64", "--env",
+        env,      "--look-at", "0,0,-4,0,0,0,0,1,0", "--quiet", "-o",     out};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = runTessera(args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return Texture2D::load(out, false, false);
+  };
+  auto meanDifference = [](const Texture2D& a, const Texture2D& b) {
+    double sum = 0.0;
+    for (int y = 0; y < a.height(); ++y)
+      for (int x = 0; x < a.width(); ++x)
+        for (int k = 0; k < 3; ++k) sum += std::abs(a.texel(0, x, y)[k] - b.texel(0, x, y)[k]);
+    return sum / (3.0 * a.width() * a.height());
+  };
+  const Texture2D ref = render(latlong, {}, dir / "ref.png");
+  const Texture2D asPair = render(pair, {"--env-from", "paraboloid"}, dir / "pair.png");
+  const Texture2D asSphere = render(sphere, {}, dir / "sphere.png");  // 1:1 is a sphere map
+  const Texture2D wrong = render(pair, {}, dir / "wrong.png");        // read as lat-long
+  const double dPair = meanDifference(ref, asPair), dSphere = meanDifference(ref, asSphere);
+  const double dWrong = meanDifference(ref, wrong);
+  std::printf(
+      "mean difference from the lat-long render: paraboloid %.4f, sphere %.4f, the pair read as "
+      "lat-long %.4f\n",
+      dPair, dSphere, dWrong);
+  EXPECT_LT(dPair, 0.01);
+  // The sphere map's rim (-Z, behind the camera) still reaches the image in the reflections of the
+  // sphere's silhouette.
+  EXPECT_LT(dSphere, 0.02);
+  EXPECT_GT(dWrong, 0.05);
+  const auto bad =
+      runTessera({"render", scene, "--env", pair, "--env-from", "torus", "-o", dir / "x.png"});
+  EXPECT_EQ(bad.status, 2);
+}

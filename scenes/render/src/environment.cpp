@@ -1,11 +1,14 @@
 #include "tessera/scenes/environment.h"
 
 #include <array>
+#include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 #include <vector>
 
 #include "tessera/scenes/camera.h"
 #include "tessera/shading/exactmath.h"
+#include "tessera/techniques/env_convert.h"
 
 namespace tessera::scene {
 
@@ -80,6 +83,14 @@ const char* environmentLayoutName(EnvironmentLayout l) {
       return "horizontal cross";
     case EnvironmentLayout::faces:
       return "six faces";
+    case EnvironmentLayout::verticalCross:
+      return "vertical cross";
+    case EnvironmentLayout::horizontalStrip:
+      return "horizontal strip";
+    case EnvironmentLayout::sphere:
+      return "sphere map";
+    case EnvironmentLayout::paraboloid:
+      return "dual paraboloid";
   }
   return "?";
 }
@@ -192,9 +203,71 @@ std::vector<std::string> splitEnvironmentArgument(const std::string& spec) {
   return names;
 }
 
-Environment loadEnvironment(const std::string& spec, bool linear) {
+namespace {
+
+/// The shapes the lat-long/strip/cross/faces path below does not read: through env::loadEnvMap.
+Environment loadThroughEnvMaps(const std::string& spec, bool linear,
+                               std::optional<techniques::env::Mapping> from) {
+  namespace env = techniques::env;
+  env::LoadedEnvMap in;
+  try {
+    in = env::loadEnvMap(spec, from, linear);
+  } catch (const std::invalid_argument& e) {
+    throw SettingsError(std::string("--env ") + e.what());
+  }
+  EnvironmentLayout layout = EnvironmentLayout::faces;
+  TextureCube cube;
+  switch (in.map.mapping) {
+    case env::Mapping::cube:
+      layout = in.layout == "vcross"   ? EnvironmentLayout::verticalCross
+               : in.layout == "hstrip" ? EnvironmentLayout::horizontalStrip
+               : in.layout == "hcross" ? EnvironmentLayout::horizontalCross
+               : in.layout == "vstrip" ? EnvironmentLayout::verticalStrip
+                                       : EnvironmentLayout::faces;
+      cube = std::move(in.map.cube);
+      break;
+    default:
+      layout = in.map.mapping == env::Mapping::sphere       ? EnvironmentLayout::sphere
+               : in.map.mapping == env::Mapping::paraboloid ? EnvironmentLayout::paraboloid
+                                                            : EnvironmentLayout::latLong;
+      cube = env::convert(in.map, env::Mapping::cube, env::defaultSize(in.map, env::Mapping::cube))
+                 .cube;
+      break;
+  }
+  if (in.nonFinite > 0)
+    std::fprintf(stderr, "tessera: %s: %zu NaN or Inf channel value(s), replaced by 0\n",
+                 spec.c_str(), in.nonFinite);
+  return makeEnvironment(std::move(cube), layout, spec);
+}
+
+}  // namespace
+
+Environment loadEnvironment(const std::string& spec, bool linear,
+                            std::optional<techniques::env::Mapping> from) {
   const std::vector<std::string> names = splitEnvironmentArgument(spec);
   const bool srgb = !linear;
+  if (names.size() == 1 && (from ? *from != techniques::env::Mapping::latLong : true)) {
+    // Anything but the shapes read below (lat-long, vertical strip, horizontal cross).
+    bool oldShape = false;
+    if (!from) {
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(names[0], ec)) {
+        const Texture2D probe = Texture2D::load(names[0], srgb, false);
+        oldShape = layoutFromSize(probe.width(), probe.height()).has_value();
+      }
+    } else if (*from == techniques::env::Mapping::cube) {
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(names[0], ec)) {
+        const Texture2D probe = Texture2D::load(names[0], srgb, false);
+        const auto l = layoutFromSize(probe.width(), probe.height());
+        oldShape = l && *l != EnvironmentLayout::latLong;
+      }
+    }
+    if (!oldShape) return loadThroughEnvMaps(spec, linear, from);
+  } else if (names.size() == 6 && from && *from != techniques::env::Mapping::cube) {
+    throw SettingsError("--env-from " + std::string(techniques::env::mappingName(*from)) +
+                        ": six faces are a cube");
+  }
   if (names.size() == 6) {
     std::array<Texture2D, 6> faces;
     for (size_t f = 0; f < 6; ++f) {
@@ -223,6 +296,8 @@ Environment loadEnvironment(const std::string& spec, bool linear) {
     throw std::runtime_error(path + ": an environment image " + sizeText(w, h) +
                              " is neither lat-long (2:1), a vertical strip (1:6) nor a horizontal "
                              "cross (4:3)");
+  if (from && *from == techniques::env::Mapping::latLong && *layout != EnvironmentLayout::latLong)
+    throw std::runtime_error(path + ": " + sizeText(w, h) + " is not a lat-long image (2:1)");
   TextureCube cube;
   switch (*layout) {
     case EnvironmentLayout::verticalStrip:

@@ -37,6 +37,7 @@
 
 #include "tessera/shading/texture.h"
 #include "tessera/shading/texture_cube.h"
+#include "tessera/techniques/envmap.h"
 
 namespace tessera::scene {
 
@@ -49,7 +50,16 @@ glm::dvec3 latLongDirection(glm::dvec2 uv);
 /// of a cube face of `size` texels: the inverse of texture_cube.h's face table.
 glm::dvec3 cubeTexelDirection(int face, int32_t i, int32_t j, int32_t size);
 
-enum class EnvironmentLayout { latLong, verticalStrip, horizontalCross, faces };
+enum class EnvironmentLayout {
+  latLong,
+  verticalStrip,
+  horizontalCross,
+  faces,
+  verticalCross,    ///< 3:4 (env_convert.h's vcross)
+  horizontalStrip,  ///< 6:1
+  sphere,           ///< a sphere map, 1:1 (envmap.h), resampled into a cube
+  paraboloid,       ///< a dual-paraboloid pair, 2:1 with `from` paraboloid, resampled
+};
 const char* environmentLayoutName(EnvironmentLayout layout);
 /// The layout of a single image from its proportions: 1:6 a vertical strip, 4:3 a horizontal
 /// cross, 2:1 lat-long; nullopt for anything else.
@@ -80,9 +90,14 @@ Environment makeEnvironment(TextureCube radiance,
 /// names other than 1 or 6.
 std::vector<std::string> splitEnvironmentArgument(const std::string& spec);
 
-/// Loads `--env spec`. `linear`: 8-bit images are UNORM data instead of sRGB. Throws SettingsError
-/// for a malformed argument and std::runtime_error, naming the file, for a file that cannot be
-/// read or has proportions no layout has (or six faces that do not match).
-Environment loadEnvironment(const std::string& spec, bool linear);
+/// Loads `--env spec`. `linear`: 8-bit images are UNORM data instead of sRGB. `from` (--env-from)
+/// says what a single image is where its shape would say otherwise (a 2:1 paraboloid pair, say).
+/// Lat-long images, vertical strips, horizontal crosses and six faces load as above; sphere maps,
+/// paraboloid pairs, vertical crosses and horizontal strips through env::loadEnvMap, the first
+/// two resampled into a cube by env::convert (docs/environment-maps.md). Throws SettingsError for
+/// a malformed argument and std::runtime_error, naming the file, for a file that cannot be read
+/// or has proportions no layout has (or six faces that do not match).
+Environment loadEnvironment(const std::string& spec, bool linear,
+                            std::optional<techniques::env::Mapping> from = std::nullopt);
 
 }  // namespace tessera::scene
