@@ -80,7 +80,8 @@ TEST(cli, BadArgumentsExit2WithAMessageAndNoFile) {
       {{"render", kBox, "-o", out, "--env", "a.hdr,b.hdr,c.hdr,d.hdr,e.hdr"}, "got 5 names"},
       {{"render", kBox, "-o", out, "--env", "px,nx,,ny,pz,nz"}, "is empty"},
       {{"render", kBox, "-o", out, "--env", ""}, "--env"},
-      {{"render", kBox, "-o", out, "--env", kVenice, "--param", "ambient=0.2"},
+      {{"render", kBox, "-o", out, "--env", kVenice, "--technique", "lit", "--param",
+        "ambient=0.2"},
        "not used with an environment"},
   };
   std::vector<std::vector<std::string>> all;
@@ -326,7 +327,7 @@ void writeFlatPng(const std::string& path, int w, int h, glm::u8vec4 c) {
 TEST(cli, EnvironmentFilesThatCannotBeUsedExit1NamingTheFile) {
   TempDir dir;
   const std::string out = dir / "out.png";
-  writeFlatPng(dir / "square.png", 30, 30, {10, 20, 30, 255});
+  writeFlatPng(dir / "oblong.png", 50, 30, {10, 20, 30, 255});  // 5:3: no layout has it
   std::string faces;
   for (int f = 0; f < 6; ++f) {
     std::string leaf = "f";  // built piecewise: GCC 12 misreports "f" + string (-Wrestrict)
@@ -344,7 +345,9 @@ TEST(cli, EnvironmentFilesThatCannotBeUsedExit1NamingTheFile) {
     std::string file, message;
   } cases[] = {
       {{"render", kBox, "-o", out, "--env", dir / "missing.hdr"}, dir / "missing.hdr", "cannot"},
-      {{"render", kBox, "-o", out, "--env", dir / "square.png"}, dir / "square.png", "neither"},
+      {{"render", kBox, "-o", out, "--env", dir / "oblong.png"},
+       dir / "oblong.png",
+       "fits no layout"},
       {{"render", kBox, "-o", out, "--env", faces}, dir / "f4.png", "cannot"},
       {{"render", badScene, "-o", out}, badScene, "\"env\""},
   };

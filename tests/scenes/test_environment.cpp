@@ -394,9 +394,10 @@ TEST(environmentLayout, BadArgumentsAndFiles) {
     }
   };
   expectError(dir / "missing.hdr", dir / "missing.hdr", "missing file");
-  writePng(dir / "square.png", 30, 30, [](int, int) { return glm::u8vec4(1, 2, 3, 255); });
-  expectError(dir / "square.png", dir / "square.png", "square image");
-  expectError(dir / "square.png", "neither", "square image");
+  // 5:3 (a square image is a sphere map, docs/environment-maps.md).
+  writePng(dir / "oblong.png", 50, 30, [](int, int) { return glm::u8vec4(1, 2, 3, 255); });
+  expectError(dir / "oblong.png", dir / "oblong.png", "oblong image");
+  expectError(dir / "oblong.png", "fits no layout", "oblong image");
   std::string six;
   for (int f = 0; f < 6; ++f) {
     const std::string name = dir / ("f" + std::to_string(f) + ".png");

@@ -246,24 +246,17 @@ Environment loadEnvironment(const std::string& spec, bool linear,
                             std::optional<techniques::env::Mapping> from) {
   const std::vector<std::string> names = splitEnvironmentArgument(spec);
   const bool srgb = !linear;
-  if (names.size() == 1 && (from ? *from != techniques::env::Mapping::latLong : true)) {
-    // Anything but the shapes read below (lat-long, vertical strip, horizontal cross).
-    bool oldShape = false;
-    if (!from) {
-      std::error_code ec;
-      if (std::filesystem::is_regular_file(names[0], ec)) {
-        const Texture2D probe = Texture2D::load(names[0], srgb, false);
-        oldShape = layoutFromSize(probe.width(), probe.height()).has_value();
-      }
-    } else if (*from == techniques::env::Mapping::cube) {
-      std::error_code ec;
-      if (std::filesystem::is_regular_file(names[0], ec)) {
-        const Texture2D probe = Texture2D::load(names[0], srgb, false);
-        const auto l = layoutFromSize(probe.width(), probe.height());
-        oldShape = l && *l != EnvironmentLayout::latLong;
-      }
+  if (names.size() == 1 && !(from && *from == techniques::env::Mapping::latLong)) {
+    // The shapes read below (lat-long, vertical strip, horizontal cross) stay there, as does a
+    // file that cannot be read (for its error); everything else goes through env::loadEnvMap.
+    std::error_code ec;
+    bool below = !std::filesystem::is_regular_file(names[0], ec);
+    if (!below && (!from || *from == techniques::env::Mapping::cube)) {
+      const Texture2D probe = Texture2D::load(names[0], srgb, false);
+      const auto l = layoutFromSize(probe.width(), probe.height());
+      below = l && (!from || *l != EnvironmentLayout::latLong);
     }
-    if (!oldShape) return loadThroughEnvMaps(spec, linear, from);
+    if (!below) return loadThroughEnvMaps(spec, linear, from);
   } else if (names.size() == 6 && from && *from != techniques::env::Mapping::cube) {
     throw SettingsError("--env-from " + std::string(techniques::env::mappingName(*from)) +
                         ": six faces are a cube");
