@@ -4,7 +4,7 @@
 set(_tessera_glsl_dir ${CMAKE_CURRENT_SOURCE_DIR}/include/tessera/techniques)
 set(_tessera_glsl background.vert background.frag lit.vert lit.frag toon.frag displacement.tese
   normalmap.vert normalmap.frag emnm.frag surface_detail.vert parallax.frag offset_limited.frag pom.frag relief.frag cone.frag relaxed_cone.frag sphere_trace.frag horizon.frag dual_depth_relief.frag relief_prewarp.frag
-  mirror.frag glass.frag diffuse.frag glossy.frag)
+  mirror.frag glass.frag diffuse.frag glossy.frag pbr.frag)
 
 # Each GLSL file becomes a string (tessera::techniques::glsl::<stem>_<ext>), `#include "x"` lines
 # replaced by the file x beside it, so the GL harness compiles what a student reads.
@@ -41,6 +41,7 @@ add_library(tessera_techniques STATIC
   src/glass.cpp
   src/diffuse.cpp
   src/glossy.cpp
+  src/pbr.cpp
   src/envmap.cpp
   src/env_convert.cpp
   src/env_files.cpp

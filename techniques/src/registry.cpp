@@ -17,6 +17,7 @@ const Technique& mirrorTechnique();
 const Technique& glassTechnique();
 const Technique& diffuseTechnique();
 const Technique& glossyTechnique();
+const Technique& pbrTechnique();
 const Technique& parallaxTechnique();
 const Technique& offsetLimitedTechnique();
 const Technique& pomTechnique();
@@ -43,6 +44,7 @@ struct Registry {
         &glassTechnique(),
         &diffuseTechnique(),
         &glossyTechnique(),
+        &pbrTechnique(),
         &horizonTechnique(),
         &parallaxTechnique(),
         &offsetLimitedTechnique(),
