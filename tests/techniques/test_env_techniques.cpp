@@ -14,6 +14,7 @@
 #include "tessera/techniques/glass.h"
 #include "tessera/techniques/glossy.h"
 #include "tessera/techniques/mirror.h"
+#include "tessera/techniques/pbr.h"
 #include "tessera/techniques/technique.h"
 
 using namespace tessera;
@@ -303,6 +304,61 @@ TEST(GlossyFunctor, ConstantEnvironmentThroughThePreFilter) {
   // The levels: n(l) = 2^(10 (1 - l / 3) + 1) for 4 levels, so 2048 is level 0 and 2 level 3.
   EXPECT_NEAR(env::phongLevel(2048.0, 4), 0.0, 1e-9);
   EXPECT_NEAR(env::phongLevel(2.0, 4), 3.0, 1e-9);
+}
+
+// pbr under a constant environment c, on a surface facing the viewer (n.v = 1): a white metal shows
+// c (A + B), the split sum's scale and bias at (n.v, roughness) read from the table; a white
+// dielectric adds the diffuse part (1 - F) c with F = F0 = 0.04 at normal incidence. And the table
+// against an independent midpoint quadrature: at n.v = 1, A + B is GGX's directional albedo with
+// Smith-Schlick G (Karis 2013), which the table's 1024 samples must match within about 3e-3.
+TEST(PbrFunctor, ConstantEnvironmentThroughTheSplitSum) {
+  const glm::vec4 c(0.5f, 0.25f, 2.0f, 1.0f);
+  const TextureCube constant = constantCube(c);
+  env::GgxOptions o;
+  o.size = 16;
+  o.levels = 4;
+  const TextureCube ggx = env::filterGgx(constant, o);
+  const TextureCube irradiance = env::filterIrradiance(constant, 8);
+  const Texture2D lut = env::brdfLut(32);
+  pbr::Uniforms u;
+  u.ggx = bind(ggx);
+  u.irradiance = {&irradiance, {}};
+  u.brdf.image = &lut;
+  u.brdf.sampler.addressModeU = u.brdf.sampler.addressModeV = AddressMode::clampToEdge;
+  u.maxLevel = 3.0f;
+  u.viewer.eye = {0.0f, 0.0f, 3.0f};
+  for (float roughness : {0.25f, 0.75f}) {
+    // The table's bilinear value at (1, roughness): nv = 1 clamps to the last column's centre.
+    const float t = roughness * 32.0f - 0.5f;
+    const int j = int(t);
+    const glm::vec4 ab = glm::mix(lut.texel(0, 31, j), lut.texel(0, 31, j + 1), t - float(j));
+    Material metal;
+    metal.metallic = 1.0f, metal.roughness = roughness;
+    expectColor(shade(pbr::FS<false>{&metal, &u}, at({0, 0, 1})),
+                glm::vec4(glm::vec3(c) * (ab.x + ab.y), 1.0f), 2e-5f);
+    Material dielectric;
+    dielectric.metallic = 0.0f, dielectric.roughness = roughness;
+    const float f0 = 0.04f;  // fresnelSchlickRoughness at n.v = 1 is F0
+    expectColor(shade(pbr::FS<false>{&dielectric, &u}, at({0, 0, 1})),
+                glm::vec4(glm::vec3(c) * ((1.0f - f0) + f0 * ab.x + ab.y), 1.0f), 2e-5f);
+    // At n.v = 1 the split sum's A + B is the directional albedo of GGX with Smith-Schlick G:
+    // a midpoint quadrature over the half-vector hemisphere (theta_h, phi_h), l = reflect(-v, h).
+    const double a = double(roughness) * double(roughness), k = a / 2.0;
+    double albedo = 0.0;
+    const int n = 2000;
+    for (int i = 0; i < n; ++i) {
+      const double th = (i + 0.5) / n * 1.5707963267948966;
+      const double nh = std::cos(th), sh = std::sin(th);
+      const double nl = 2.0 * nh * nh - 1.0;  // v = n: l = 2 (v.h) h - v
+      if (nl <= 0.0) continue;
+      const double d = a * a / (3.141592653589793 * std::pow(nh * nh * (a * a - 1.0) + 1.0, 2.0));
+      const double g = nl / (nl * (1.0 - k) + k);  // G1(v) = 1 at n.v = 1
+      // f = D G / (4 (n.l)(n.v)); pdf change dl = 4 (v.h) dh; integrand f (n.l) dl.
+      albedo += d * g / (4.0 * nl) * nl * 4.0 * nh * 2.0 * 3.141592653589793 * sh *
+                (1.5707963267948966 / n);
+    }
+    EXPECT_NEAR(ab.x + ab.y, albedo, 5e-3) << "roughness " << roughness;
+  }
 }
 
 // What programs derive from an environment is made once and shared: a second program of the same
