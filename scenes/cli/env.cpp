@@ -67,6 +67,23 @@ struct FileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Refuses an output image larger than a target can be (16384 a side), before any work: the
+/// image a mapping or cube layout makes of `size`.
+void checkOutputSize(env::Mapping m, env::CubeLayout layout, int32_t size) {
+  int64_t w = size, h = size;
+  if (m == env::Mapping::latLong || m == env::Mapping::paraboloid) w = 2 * int64_t(size);
+  if (m == env::Mapping::cube) {
+    if (layout == env::CubeLayout::hcross) w = 4 * int64_t(size), h = 3 * int64_t(size);
+    if (layout == env::CubeLayout::vcross) w = 3 * int64_t(size), h = 4 * int64_t(size);
+    if (layout == env::CubeLayout::hstrip) w = 6 * int64_t(size);
+    if (layout == env::CubeLayout::vstrip) h = 6 * int64_t(size);
+  }
+  if (w > kMaxSize || h > kMaxSize)
+    throw Usage("the output would be " + std::to_string(w) + "x" + std::to_string(h) +
+                " texels, more than " + std::to_string(kMaxSize) + " a side: a smaller --size" +
+                (m == env::Mapping::cube ? " or --layout faces" : ""));
+}
+
 struct Args {
   std::string command, input, output;
   std::optional<env::Mapping> from, to;
@@ -74,6 +91,7 @@ struct Args {
   std::string filter;
   int32_t size = 0;
   int levels = 8;
+  bool levelsGiven = false;
   double glossScale = 10.0, glossBias = 1.0;
   bool linear = false, time = false, quiet = false, json = false;
   int threads = 0;
@@ -141,6 +159,7 @@ Args parseArgs(const std::vector<std::string>& a) {
       o.size = parseSize(f, value(), 1, kMaxSize);
     } else if (f == "--levels") {
       o.levels = parseSize(f, value(), 1, 15);
+      o.levelsGiven = true;
     } else if (f == "--gloss-scale") {
       o.glossScale = parseNumber(f, value());
       if (o.glossScale < 0.0 || o.glossScale > 20.0) throw Usage("--gloss-scale is outside 0..20");
@@ -172,6 +191,20 @@ Args parseArgs(const std::vector<std::string>& a) {
   if (o.command == "filter" && o.filter.empty()) throw Usage("env filter: no --filter");
   if (o.command == "filter" && o.to && *o.to != env::Mapping::cube)
     throw Usage("env filter writes cubes (--to cube or no --to)");
+  if (o.command == "filter") {
+    const int32_t size = o.size > 0 ? o.size : (o.filter == "irradiance" ? 64 : 256);
+    if (o.filter == "irradiance" && o.levelsGiven)
+      throw Usage("--levels: an irradiance map has one level");
+    int maxLevels = 1;
+    for (int32_t s = size; s > 1; s /= 2) ++maxLevels;
+    if (o.filter != "irradiance" && o.levels > maxLevels)
+      throw Usage("--levels " + std::to_string(o.levels) + ": a " + std::to_string(size) +
+                  "-texel face has " + std::to_string(maxLevels) + " levels");
+    checkOutputSize(env::Mapping::cube, o.layout.value_or(env::CubeLayout::hcross), size);
+  }
+  if (o.command == "sh" && !o.output.empty())
+    checkOutputSize(env::Mapping::cube, o.layout.value_or(env::CubeLayout::hcross),
+                    o.size > 0 ? o.size : 64);
   if (!o.output.empty()) {
     std::string ext = fs::path(o.output).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -289,6 +322,24 @@ void writeMap(PendingFiles& pending, const std::string& out, const env::EnvMap& 
     writeTexture(pending, out, m.image, 0, linear);
 }
 
+/// `s` as a JSON string's contents.
+std::string jsonEscape(const std::string& s) {
+  std::string r;
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      r += '\\';
+      r += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", unsigned(static_cast<unsigned char>(c)));
+      r += buf;
+    } else {
+      r += c;
+    }
+  }
+  return r;
+}
+
 // --- Progress and timing
 // ---------------------------------------------------------------------------
 
@@ -358,6 +409,7 @@ int convertCommand(const Args& o) {
   const env::LoadedEnvMap in = st.run("load", [&] { return loadArg(o); });
   noteNonFinite(o, in);
   const int32_t size = o.size > 0 ? o.size : env::defaultSize(in.map, *o.to);
+  checkOutputSize(*o.to, o.layout.value_or(env::CubeLayout::hcross), size);
   const env::EnvMap out = st.run("convert", [&] { return env::convert(in.map, *o.to, size); });
   st.run("write", [&] {
     PendingFiles pending;
@@ -380,12 +432,7 @@ int filterCommand(const Args& o) {
   const int32_t sourceSize =
       irradiance ? std::min(128, env::defaultSize(in.map, env::Mapping::cube)) : size;
   const env::EnvMap source = st.run("convert", [&] { return asCube(in.map, sourceSize); });
-  int levels = irradiance ? 1 : o.levels;
-  int maxLevels = 1;
-  for (int32_t s = size; s > 1; s /= 2) ++maxLevels;
-  if (levels > maxLevels)
-    throw Usage("--levels " + std::to_string(levels) + ": a " + std::to_string(size) +
-                "-texel face has " + std::to_string(maxLevels) + " levels");
+  const int levels = irradiance ? 1 : o.levels;
   const TextureCube filtered = st.run("filter", [&] {
     if (o.filter == "phong") {
       env::PhongOptions p;
@@ -440,7 +487,7 @@ int shCommand(const Args& o) {
       }
   const double meanRel = sumRef > 0.0 ? sumAbs / sumRef : 0.0;
   if (o.json) {
-    std::printf("{\"input\":\"%s\",\"coefficients\":[", o.input.c_str());
+    std::printf("{\"input\":\"%s\",\"coefficients\":[", jsonEscape(o.input).c_str());
     for (int k = 0; k < 9; ++k)
       std::printf("%s[%.9g,%.9g,%.9g]", k ? "," : "", sh.c[size_t(k)].x, sh.c[size_t(k)].y,
                   sh.c[size_t(k)].z);
@@ -497,9 +544,9 @@ int infoCommand(const Args& o) {
         "{\"input\":\"%s\",\"mapping\":\"%s\",\"layout\":\"%s\",\"width\":%d,\"height\":%d,"
         "\"size\":%d,\"format\":\"%s\",\"min\":[%.9g,%.9g,%.9g],\"max\":[%.9g,%.9g,%.9g],"
         "\"mean\":[%.9g,%.9g,%.9g],\"nonFinite\":%zu}\n",
-        o.input.c_str(), env::mappingName(m.mapping), in.layout.c_str(), in.width, in.height, size,
-        in.format.c_str(), lo.x, lo.y, lo.z, hi.x, hi.y, hi.z, mean.x, mean.y, mean.z,
-        in.nonFinite);
+        jsonEscape(o.input).c_str(), env::mappingName(m.mapping), jsonEscape(in.layout).c_str(),
+        in.width, in.height, size, in.format.c_str(), lo.x, lo.y, lo.z, hi.x, hi.y, hi.z, mean.x,
+        mean.y, mean.z, in.nonFinite);
     return 0;
   }
   std::printf("%s\n", o.input.c_str());

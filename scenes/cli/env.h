@@ -7,6 +7,7 @@
 #include <vector>
 
 /// Runs `tessera env` with the arguments after "env". Exit status: 0 success, 1 a file that
-/// cannot be read or written (nothing is left half-written), 2 bad arguments (with a message on
+/// cannot be read or written (outputs are written under temporary names and renamed into place
+/// only once all of them are written), 2 bad arguments (with a message on
 /// stderr). Never throws.
 int runEnv(const std::vector<std::string>& args);

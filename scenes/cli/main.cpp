@@ -527,6 +527,7 @@ Options parseRender(const std::vector<std::string>& args) {
   if (o.settings.camera.zNear && o.settings.camera.zFar &&
       !(*o.settings.camera.zNear < *o.settings.camera.zFar))
     throw UsageError("--near must be less than --far");
+  if (o.envFrom && o.env.empty()) throw UsageError("--env-from needs --env");
   // With an environment, pbr is the default (lit's image-based light is the short version).
   if (!o.techniqueGiven && !o.env.empty()) o.settings.technique = "pbr";
   if (o.settings.view == scene::View::shaded) {

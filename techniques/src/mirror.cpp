@@ -1,4 +1,5 @@
-// mirror's registration: it needs an environment, which it reflects and draws behind.
+// mirror's registration: it needs an environment, which it reflects and draws behind; with
+// dynamic=1, each surface reflects its own dynamic cube map of the rest of the scene instead.
 #include "tessera/techniques/mirror.h"
 
 #include "env_program.h"
@@ -23,7 +24,27 @@ class MirrorProgram final : public EnvProgram {
   }
   DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
                    PixelTrace* trace) const override {
+    if (s.reflection) {
+      // dynamic=1: this surface's own cube of the rest of the scene.
+      mirror::Uniforms own = u_;
+      own.env = {};
+      own.env.cube = {s.reflection, {}};
+      return tessera::drawTraceable(call, fb, lit::EnvVS{&s}, mirror::FS{&own}, trace);
+    }
     return tessera::drawTraceable(call, fb, lit::EnvVS{&s}, mirror::FS{&u_}, trace);
+  }
+  GlslBindings glslBindings(const DrawCall& call, const Surface& s) const override {
+    GlslBindings b = EnvProgram::glslBindings(call, s);
+    if (s.reflection) {
+      b.textures.clear();
+      GlslBindings::Texture cube;
+      cube.uniform = "envCube";
+      cube.textureCube = s.reflection;
+      b.textures.push_back(cube);
+      for (auto& [name, value] : b.intUniforms)
+        if (name == "envMapping") value = int(env::Mapping::cube);
+    }
+    return b;
   }
 
  private:
@@ -38,6 +59,12 @@ const Technique& mirrorTechnique() {
     t.name = "mirror";
     t.description = "a perfect mirror: the environment looked up with reflect(I, n)";
     t.parameters.push_back(mapParameter());
+    t.parameters.push_back({"dynamic",
+                            ParameterType::boolean,
+                            "1: reflect the scene's other surfaces, each surface through a dynamic "
+                            "cube map rendered from its centre (then map= does not apply)",
+                            {0.0f}});
+    t.needs.reflectionParameter = "dynamic";
     t.needs.normals = true;
     t.needs.environment = Needs::Environment::required;
     t.glsl = {glsl::lit_vert, glsl::mirror_frag};

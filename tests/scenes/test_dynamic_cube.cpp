@@ -1,10 +1,8 @@
 // Dynamic cube maps (dynamic_cube.h): the scene rendered into a cube from a point, then looked
 // through from that point. The reference is the scene rendered directly by an ordinary camera at
-// the same point (a look-at camera with its own field of view, not a cube face): every pixel's
+// the same point (a look-at camera with its own field of view, not a cube face's): every pixel's
 // ray direction, looked up in the cube, must give the colour the direct render has there, within
 // 1/255 on at least 99% of the pixels away from the cube's face edges (the issue's bound).
-// The scene is the generated UV sphere under lit, by its directional light (the light kept where
-// the direct camera has it: CubeCapture::viewer) and under venice_sunset.
 // The scene is the generated UV sphere under lit, by its directional light (kept where the direct
 // camera has it: CubeCapture::viewer) and under venice_sunset.
 // A face that is flipped, rotated, on the wrong face or culled with the wrong winding (the cube's
@@ -13,9 +11,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <memory>
 #include <string>
 
+#include "temp_dir.h"
 #include "tessera/raster/target.h"
 #include "tessera/raster/threading.h"
 #include "tessera/scenes/dynamic_cube.h"
@@ -30,6 +31,7 @@ using namespace tessera::scene;
 namespace {
 
 const std::string kAssets = std::string(TESSERA_SOURCE_DIR) + "/scenes/assets";
+using tessera::test::TempDir;
 
 glm::vec4 lookup(const TextureCube& cube, glm::vec3 d) {
   using Q = simd::qfloat;
@@ -57,7 +59,7 @@ TEST(DynamicCube, LookingThroughItReproducesTheDirectRender) {
     RenderSettings rs;
     if (withEnvironment) rs.environment = env;
     const glm::vec3 centre(0.6f, 0.8f, 2.4f);
-    // The direct render: a 60-degree camera at the centre looking past the box.
+    // The direct render: a 60-degree camera at the centre looking past the sphere.
     RenderSettings direct = rs;
     direct.width = direct.height = 160;
     direct.camera.eye = centre;
@@ -135,4 +137,111 @@ TEST(DynamicCube, BadCapturesAreRefused) {
   EXPECT_THROW(renderCubeMap(scene, {}, CubeCapture{{}, 0, 0.1f, 1.0f}), SettingsError);
   EXPECT_THROW(renderCubeMap(scene, {}, CubeCapture{{}, 8, 0.0f, 1.0f}), SettingsError);
   EXPECT_THROW(renderCubeMap(scene, {}, CubeCapture{{}, 8, 2.0f, 1.0f}), SettingsError);
+}
+
+namespace {
+
+std::string base64(const std::vector<uint8_t>& d) {
+  static const char* a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string s;
+  size_t i = 0;
+  for (; i + 2 < d.size(); i += 3) {
+    const uint32_t v = uint32_t(d[i]) << 16 | uint32_t(d[i + 1]) << 8 | d[i + 2];
+    for (int k = 18; k >= 0; k -= 6) s += a[(v >> k) & 63];
+  }
+  if (i + 1 == d.size()) {
+    const uint32_t v = uint32_t(d[i]) << 16;
+    s += a[v >> 18], s += a[(v >> 12) & 63], s += "==";
+  } else if (i + 2 == d.size()) {
+    const uint32_t v = uint32_t(d[i]) << 16 | uint32_t(d[i + 1]) << 8;
+    s += a[v >> 18], s += a[(v >> 12) & 63], s += a[(v >> 6) & 63], s += '=';
+  }
+  return s;
+}
+
+/// A glTF of two quads: a mirror (material 0) in the z = 0 plane facing +z, 2 x 2, and a red wall
+/// (material 1) at z = 1.5, y in [-1.4, -0.2], facing -z (towards the mirror).
+std::string twoQuads(const std::string& dir) {
+  const float pos[] = {-1, -1,    0,    1, -1,    0,    1, 1,     0,    -1, 1,     0,  // mirror
+                       -1, -1.4f, 1.5f, 1, -1.4f, 1.5f, 1, -0.2f, 1.5f, -1, -0.2f, 1.5f};
+  const float nrm[] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, -1, 0, 0, -1, 0, 0, -1, 0, 0, -1};
+  const uint32_t idx[] = {0, 1, 2, 0, 2, 3, 0, 2, 1, 0, 3, 2};
+  std::vector<uint8_t> bin(sizeof pos + sizeof nrm + sizeof idx);
+  std::memcpy(bin.data(), pos, sizeof pos);
+  std::memcpy(bin.data() + sizeof pos, nrm, sizeof nrm);
+  std::memcpy(bin.data() + sizeof pos + sizeof nrm, idx, sizeof idx);
+  const std::string path = dir + "/two-quads.gltf";
+  std::ofstream(path) << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],
+"nodes":[{"mesh":0},{"mesh":1}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":2},"indices":4,"material":0}]},
+          {"primitives":[{"attributes":{"POSITION":1,"NORMAL":3},"indices":5,"material":1}]}],
+"materials":[{"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1]}},
+             {"pbrMetallicRoughness":{"baseColorFactor":[1,0,0,1],"metallicFactor":0},"doubleSided":true}],
+"buffers":[{"byteLength":)"
+                      << bin.size() << R"(,"uri":"data:application/octet-stream;base64,)"
+                      << base64(bin) << R"("}],
+"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},{"buffer":0,"byteOffset":48,"byteLength":48},
+               {"buffer":0,"byteOffset":96,"byteLength":48},{"buffer":0,"byteOffset":144,"byteLength":48},
+               {"buffer":0,"byteOffset":192,"byteLength":24},{"buffer":0,"byteOffset":216,"byteLength":24}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[-1,-1,0],"max":[1,1,0]},
+             {"bufferView":1,"componentType":5126,"count":4,"type":"VEC3","min":[-1,-1.4,1.5],"max":[1,-0.2,1.5]},
+             {"bufferView":2,"componentType":5126,"count":4,"type":"VEC3"},
+             {"bufferView":3,"componentType":5126,"count":4,"type":"VEC3"},
+             {"bufferView":4,"componentType":5125,"count":6,"type":"SCALAR"},
+             {"bufferView":5,"componentType":5125,"count":6,"type":"SCALAR"}]})";
+  return path;
+}
+
+}  // namespace
+
+// mirror with dynamic=1: each surface reflects its own dynamic cube map of the rest of the scene.
+// The pixel at the mirror's centre must be the lookup, along its reflected ray, of a cube rendered
+// independently here (renderCubeMap without the mirror's draw, from the mirror's centre): the red
+// wall in front of it. Without dynamic=1, the same pixel reflects the environment instead.
+TEST(DynamicCube, MirrorReflectsTheOtherSurfaces) {
+  TempDir dir;
+  const Scene scene = loadGltf(twoQuads(dir.path.string()));
+  auto env = std::make_shared<Environment>(
+      loadEnvironment(kAssets + "/envmaps/venice_sunset_1k/venice_sunset_1k.hdr", false));
+  RenderSettings rs;
+  rs.width = rs.height = 65;  // an odd size: the centre pixel's ray is the camera's axis
+  rs.environment = env;
+  rs.technique = "mirror";
+  rs.camera.eye = glm::vec3(0.0f, 0.5f, 2.5f);
+  rs.camera.centre = glm::vec3(0.0f);
+  rs.camera.fovDegrees = 40.0f;
+  auto centrePixel = [&](const RenderSettings& s) {
+    SceneRenderer r(scene, s);
+    ColorTarget color(s.width, s.height, r.targetFormat());
+    DepthTarget depth(s.width, s.height);
+    r.render(color, depth);
+    return color.read(32, 32);
+  };
+  RenderSettings dynamic = rs;
+  dynamic.params = {{"dynamic", "1"}};
+  const glm::vec4 got = centrePixel(dynamic);
+  const glm::vec4 plain = centrePixel(rs);
+
+  // The independent capture: the scene without draw 0 (the mirror), shaded by pbr, from the
+  // mirror's centre, the light where the camera has it.
+  RenderSettings capture = rs;
+  capture.technique = "pbr";
+  capture.params.clear();
+  capture.hiddenDraw = 0;
+  SceneRenderer main(scene, rs);
+  const TextureCube cube = renderCubeMap(
+      scene, capture,
+      CubeCapture{
+          glm::vec3(0.0f), 256, 1e-3f * glm::length(scene.boundsMax - scene.boundsMin) * 0.5f,
+          20.0f * glm::length(scene.boundsMax - scene.boundsMin) * 0.5f, main.camera().view});
+  const glm::vec3 I = glm::normalize(glm::vec3(0.0f) - rs.camera.eye.value());
+  const glm::vec3 R = glm::reflect(I, glm::vec3(0.0f, 0.0f, 1.0f));
+  const glm::vec4 want = lookup(cube, R);
+  std::printf(
+      "mirror centre with dynamic=1 (%.4f, %.4f, %.4f), the capture along R (%.4f, %.4f, %.4f), "
+      "without dynamic (%.4f, %.4f, %.4f)\n",
+      got.x, got.y, got.z, want.x, want.y, want.z, plain.x, plain.y, plain.z);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], want[k], 0.02f) << k;
+  EXPECT_GT(want.x, 3.0f * std::max(want.y, want.z));    // R hits the red wall
+  EXPECT_GT(glm::length(glm::vec3(got - plain)), 0.1f);  // not the environment
 }

@@ -199,6 +199,15 @@ TEST(EnvTool, BadInputIsRefusedWithTheRightStatusAndNoOutput) {
       {{"env", "convert", kVenice, "--to", "torus", "-o", out}, 2, "torus"},
       {{"env", "convert", kVenice, "--to", "cube", "-o", (dir / "out.jpg")}, 2, "extension"},
       {{"env", "filter", kVenice, "--filter", "blur", "-o", out}, 2, "blur"},
+      {{"env", "convert", kVenice, "--to", "latlong", "--size", "9000", "-o", out},
+       2,
+       "16384 a side"},
+      {{"env", "convert", kVenice, "--to", "cube", "--size", "5000", "-o", out},
+       2,
+       "--layout faces"},
+      {{"env", "filter", kVenice, "--filter", "irradiance", "--levels", "2", "-o", out},
+       2,
+       "one level"},
       {{"env", "filter", kVenice, "--filter", "phong", "--size", "4", "--levels", "5", "-o", out},
        2,
        "levels"},
@@ -257,7 +266,7 @@ TEST(EnvTool, RenderReadsEveryMappingWithEnvFrom) {
   auto render = [&](const std::string& env, std::vector<std::string> extra,
                     const std::string& out) {
     std::vector<std::string> args = {
-        "render", scene,       "--technique",       "lit",     "--size", "96x64", "--env",
+        "render", scene,       "--technique",        "lit",     "--size", "96x64", "--env",
         env,      "--look-at", "0,0,-4,0,0,0,0,1,0", "--quiet", "-o",     out};
     args.insert(args.end(), extra.begin(), extra.end());
     const auto r = runTessera(args);

@@ -73,8 +73,8 @@ struct DirectionFS {
   }
 };
 
-/// A box around the origin, not centred on it, each side an n x n grid of quads. `skip` drops the
-/// quads whose corners all point within acos(0.6) of -Z (the sphere map's rim).
+/// A box around the origin, not centred on it, each side an n x n grid of quads. `skipRim` drops
+/// the quads with a corner within acos(0.6) of -Z (the sphere map's rim).
 std::vector<glm::vec3> box(int n, bool skipRim) {
   const glm::vec3 lo(-1.0f, -1.5f, -0.7f), hi(2.0f, 1.0f, 3.0f);
   std::vector<glm::vec3> v;
@@ -92,9 +92,6 @@ std::vector<glm::vec3> box(int n, bool skipRim) {
         for (int i = 0; i < n; ++i) {
           const glm::vec3 q[4] = {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)};
           if (skipRim) {
-            bool anyOut = false;
-            for (const glm::vec3& p : q) anyOut |= glm::normalize(p).z > -0.6f;
-            if (!anyOut) continue;
             bool anyNear = false;
             for (const glm::vec3& p : q) anyNear |= glm::normalize(p).z < -0.6f;
             if (anyNear) continue;

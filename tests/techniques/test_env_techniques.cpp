@@ -361,6 +361,37 @@ TEST(PbrFunctor, ConstantEnvironmentThroughTheSplitSum) {
   }
 }
 
+// pbr's specular lookup goes along reflect(-v, n) at level roughness x maxLevel: a smooth white
+// metal in a cube whose faces are labelled shows the face its mirror direction hits, scaled by the
+// table's A + B; at roughness 1 it reads the last level (one grey here).
+TEST(PbrFunctor, LooksUpAlongRAtTheRoughnessLevel) {
+  std::array<std::vector<std::vector<glm::vec4>>, 6> levels;
+  const glm::vec4 grey(0.5f, 0.5f, 0.5f, 1.0f);
+  for (int f = 0; f < 6; ++f)
+    levels[size_t(f)] = {std::vector<glm::vec4>(16 * 16, kFace[f]),
+                         std::vector<glm::vec4>(8 * 8, grey)};
+  const TextureCube cube = TextureCube::fromLevels(Format::rgba32Float, levels, 16);
+  const TextureCube black = constantCube(glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  const Texture2D lut = env::brdfLut(32);
+  pbr::Uniforms u;
+  u.ggx = bind(cube);
+  u.irradiance = {&black, {}};
+  u.brdf.image = &lut;
+  u.brdf.sampler.addressModeU = u.brdf.sampler.addressModeV = AddressMode::clampToEdge;
+  u.maxLevel = 1.0f;
+  u.viewer.eye = {-3, 0, 1};  // as GlossyFunctor's: the mirror direction is +X (red)
+  Material metal;
+  metal.metallic = 1.0f, metal.roughness = 0.0f;
+  const glm::vec4 got = shade(pbr::FS<false>{&metal, &u}, at({0, 0, 1}));
+  EXPECT_GT(got.x, 0.5f);
+  EXPECT_LT(got.y, 1e-6f);
+  EXPECT_LT(got.z, 1e-6f);
+  metal.roughness = 1.0f;
+  const glm::vec4 rough = shade(pbr::FS<false>{&metal, &u}, at({0, 0, 1}));
+  EXPECT_NEAR(rough.x, rough.y, 1e-6f);  // the grey level: no face colour left
+  EXPECT_NEAR(rough.y, rough.z, 1e-6f);
+}
+
 // What programs derive from an environment is made once and shared: a second program of the same
 // environment gets the same pre-filtered map, without making it again.
 TEST(EnvironmentTechniques, DerivedMapsAreMadeOnce) {

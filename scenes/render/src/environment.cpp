@@ -1,6 +1,7 @@
 #include "tessera/scenes/environment.h"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -205,6 +206,26 @@ std::vector<std::string> splitEnvironmentArgument(const std::string& spec) {
 
 namespace {
 
+/// Replaces NaN and Inf channel values of a float texture's level 0 by 0 (and rebuilds its mips):
+/// one Inf texel would otherwise spread over every pre-filtered level and the whole irradiance
+/// map. Returns how many it replaced.
+size_t replaceNonFinite(Texture2D& t) {
+  if (t.format() != Format::rgba32Float && t.format() != Format::rgba16Float) return 0;
+  auto* px = static_cast<glm::vec4*>(t.levelData(0));
+  size_t n = 0;
+  for (size_t k = 0; k < size_t(t.width()) * size_t(t.height()); ++k)
+    for (int c = 0; c < 4; ++c)
+      if (!std::isfinite(px[k][c])) px[k][c] = 0.0f, ++n;
+  if (n > 0 && t.levels() > 1) t.generateMipmaps();
+  return n;
+}
+
+void noteNonFinite(const std::string& spec, size_t n) {
+  if (n > 0)
+    std::fprintf(stderr, "tessera: %s: %zu NaN or Inf channel value(s), replaced by 0\n",
+                 spec.c_str(), n);
+}
+
 /// The shapes the lat-long/strip/cross/faces path below does not read: through env::loadEnvMap.
 Environment loadThroughEnvMaps(const std::string& spec, bool linear,
                                std::optional<techniques::env::Mapping> from) {
@@ -234,9 +255,7 @@ Environment loadThroughEnvMaps(const std::string& spec, bool linear,
                  .cube;
       break;
   }
-  if (in.nonFinite > 0)
-    std::fprintf(stderr, "tessera: %s: %zu NaN or Inf channel value(s), replaced by 0\n",
-                 spec.c_str(), in.nonFinite);
+  noteNonFinite(spec, in.nonFinite);
   return makeEnvironment(std::move(cube), layout, spec);
 }
 
@@ -261,10 +280,12 @@ Environment loadEnvironment(const std::string& spec, bool linear,
     throw SettingsError("--env-from " + std::string(techniques::env::mappingName(*from)) +
                         ": six faces are a cube");
   }
+  size_t nonFinite = 0;
   if (names.size() == 6) {
     std::array<Texture2D, 6> faces;
     for (size_t f = 0; f < 6; ++f) {
       faces[f] = Texture2D::load(names[f], srgb, true);  // throws naming the file
+      nonFinite += replaceNonFinite(faces[f]);
       const int32_t w = faces[f].width(), h = faces[f].height();
       if (w != h)
         throw std::runtime_error(names[f] + ": the " + kFaceNames[f] + " face is " +
@@ -278,11 +299,13 @@ Environment loadEnvironment(const std::string& spec, bool linear,
                                  formatName(faces[f].format()) + " but the +X face (" + names[0] +
                                  ") is " + formatName(faces[0].format()));
     }
+    noteNonFinite(spec, nonFinite);
     return makeEnvironment(TextureCube::fromFaces(std::move(faces)), EnvironmentLayout::faces,
                            spec);
   }
   const std::string& path = names[0];
-  const Texture2D image = Texture2D::load(path, srgb, false);  // throws naming the file
+  Texture2D image = Texture2D::load(path, srgb, false);  // throws naming the file
+  noteNonFinite(spec, replaceNonFinite(image));
   const int32_t w = image.width(), h = image.height();
   const std::optional<EnvironmentLayout> layout = layoutFromSize(w, h);
   if (!layout)

@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
+#include "tessera/scenes/dynamic_cube.h"
 #include "tessera/scenes/environment.h"
 #include "tessera/scenes/tangents.h"
 #include "tessera/scenes/wireframe.h"
@@ -433,6 +435,8 @@ struct SceneRenderer::Impl {
   uint64_t triangles = 0;
   mutable SceneRenderer::TessellationTotals tessTotals;
   std::vector<std::shared_ptr<const Texture2D>> images;  // the technique's image parameters
+  // Dynamic cube maps, one per draw, when the technique asked (Surface::reflection points here).
+  std::vector<TextureCube> reflections;
 
   /// The draw's surface after tessellation (Subdivision on).
   techniques::TessellatedSurface tessellate(const DrawData& d, const PipelineState& st) const {
@@ -530,7 +534,7 @@ techniques::AlphaMode toAlphaMode(AlphaMode a) {
 }
 
 SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
-    : impl_(new Impl{scene, settings, {}, {}, 0, {}, {}, {}, {}, {}, {}, 0, {}, {}}) {
+    : impl_(new Impl{scene, settings, {}, {}, 0, {}, {}, {}, {}, {}, {}, 0, {}, {}, {}}) {
   Impl& m = *impl_;
   const bool shaded = settings.view == View::shaded;
   const techniques::Technique* technique = nullptr;
@@ -548,6 +552,7 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
   }
   const float aspect = float(settings.width) / float(settings.height);
   m.camera = resolveCamera(scene, settings.camera, aspect, settings.convention);
+  bool wantsReflections = false;
   const Environment* env = shaded ? settings.environment.get() : nullptr;
   if (technique) {
     techniques::FrameInputs frame;
@@ -570,6 +575,8 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
         throw techniques::ParameterError(technique->name + " does not use an environment (--env)");
       const techniques::ParameterValues values =
           techniques::parseParameters(*technique, settings.params, env != nullptr);
+      wantsReflections = !technique->needs.reflectionParameter.empty() &&
+                         values.boolean(technique->needs.reflectionParameter);
       for (const techniques::Parameter& p : technique->parameters)
         if (p.type == techniques::ParameterType::image && !values.path(p.name).empty()) {
           m.images.push_back(loadImageParameter(values.path(p.name)));
@@ -672,11 +679,37 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
   }
   for (size_t pass = 0; pass < 2; ++pass)
     for (size_t i = 0; i < m.draws.size(); ++i) {
+      if (settings.hiddenDraw && i == *settings.hiddenDraw) continue;
       const bool blend =
           shaded && m.draws[i].surface.material.alphaMode == techniques::AlphaMode::blend;
       if (blend == (pass == 1)) m.order.push_back(i);
       if (pass == 0) m.opaqueDraws = m.order.size();
     }
+  // Each draw's dynamic cube map: the scene without that draw, seen from the centre of its world
+  // bounds (dynamic_cube.h), shaded as the frame would be without the technique that asked (pbr
+  // with an environment, lit without): one bounce, never a mirror inside a mirror.
+  if (wantsReflections) {
+    const float radius = std::max(glm::length(scene.boundsMax - scene.boundsMin) * 0.5f, 1e-4f);
+    RenderSettings capture = settings;
+    capture.technique = settings.environment ? "pbr" : "lit";
+    capture.params.clear();
+    capture.preparationProgress = {};
+    m.reflections.resize(m.draws.size());
+    for (size_t i = 0; i < m.draws.size(); ++i) {
+      const techniques::Surface& sf = m.draws[i].surface;
+      glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+      for (const glm::vec3& p : sf.vertices.positions) {
+        const glm::vec3 w = glm::vec3(sf.world * glm::vec4(p, 1.0f));
+        lo = glm::min(lo, w), hi = glm::max(hi, w);
+      }
+      if (sf.vertices.positions.empty()) continue;
+      capture.hiddenDraw = i;
+      m.reflections[i] = renderCubeMap(
+          scene, capture,
+          CubeCapture{(lo + hi) * 0.5f, 256, radius * 1e-3f, radius * 20.0f, m.camera.view});
+      m.draws[i].surface.reflection = &m.reflections[i];
+    }
+  }
 }
 
 SceneRenderer::~SceneRenderer() = default;
@@ -785,6 +818,7 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth, const Pr
       if (generated->stats.capped) ++m.tessTotals.cappedDraws;
       tessellatedDraw.prim = file.prim;
       tessellatedDraw.surface = generated->surface;
+      tessellatedDraw.surface.reflection = file.surface.reflection;
       dp = &tessellatedDraw;
       indices = generated->indices;
       call.primitiveIds = generated->primitiveIds.data();

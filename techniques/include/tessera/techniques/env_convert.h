@@ -1,10 +1,12 @@
 // Conversions between the four environment mappings (envmap.h), and the cube layouts of files.
 //
-// convert() resamples with a filter that neither aliases nor blurs more than it must: each output
-// texel averages 2 x 2 trilinear lookups of the source spread over the texel, at the source mip
-// level whose texels cover the same solid angle as a quarter of the output texel (the ratio of
-// the two mappings' solid-angle densities at that direction). Magnifying reads level 0 bilinearly;
-// minifying reads the box-filtered level that matches. Float throughout (HDR kept).
+// convert() resamples with a filter that neither aliases nor blurs more than it must. For each
+// output texel it takes the ratio of its solid angle to the source texel's at that direction (the
+// two mappings' Jacobians): up to 2 source texels per output texel, one bicubic (Catmull-Rom)
+// lookup of level 0 at the texel's centre; beyond, a box filter over the texel sampled by K x K
+// bicubic lookups, K = ceil(sqrt(ratio / 2)), each covering at most two source texels; beyond K =
+// 8, 8 x 8 trilinear lookups at the source level where they suffice. Float throughout (HDR kept);
+// negative lobes are clamped at 0. docs/environment-maps.md has the measured round trips.
 #pragma once
 
 #include <cstdint>

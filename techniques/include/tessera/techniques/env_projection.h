@@ -35,7 +35,8 @@ struct MapProjection {
   float far = 100.0f;                     ///< the depth range: distances 0..far
 };
 
-/// The clip-space position of world point p (the formula above).
+/// The clip-space position of world point p (the formula above). Undefined (not finite) for p at
+/// the centre and, for a paraboloid half, exactly at its opposite pole.
 inline glm::vec4 projectToMap(const MapProjection& m, glm::vec3 p) {
   const glm::vec3 r = p - m.centre;
   const float dist = glm::length(r);

@@ -18,8 +18,9 @@
 //               GL_SPHERE_MAP), square: the centre reflects +Z, the disc's rim is -Z, +X is to the
 //               right and +Y up. (u, v) = (0.5 + x / m, 0.5 - y / m), m = 2 sqrt(x^2 + y^2 +
 //               (z + 1)^2) for unit d. Equal-area (dOmega = 16 du dv) but the whole rim is one
-//               direction (-Z): lookups near -Z are unstable and filter across the rim. Texels
-//               outside the disc hold the rim's value.
+//               direction (-Z): lookups near -Z are unstable and filter across the rim, and
+//               sphereMapUv of exactly -Z is 0 / 0 (NaN, which the sampler clamps; mapUvD gives
+//               a rim point). Texels outside the disc hold the rim's value.
 //   paraboloid  two paraboloid images side by side, 2:1: the left square the hemisphere z >= 0
 //               seen from +Z (+X to the right), the right square z < 0 seen from -Z (+X to the
 //               left), +Y up in both. In each square, with (a, b) in [-1, 1] from left to right and

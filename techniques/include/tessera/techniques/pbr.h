@@ -13,9 +13,9 @@
 //   diffuse   = (1 - F) (1 - metallic) base x textureLod(irradiance, n, 0)  (env::filterIrradiance)
 //   color     = (diffuse + specular) x occlusion + emissive
 // Roughness is glTF's perceptual roughness (GGX alpha = roughness^2), so the pre-filtered level is
-// linear in it. A white dielectric or metal under a constant environment c comes out as c times
-// (1 - F) + F0 A + B for the dielectric's diffuse part: the split sum does not conserve energy
-// exactly (A + B < 1 at high roughness), as in every engine that uses it. Alpha as lit has it.
+// linear in it. Under a constant environment c a white metal shows c (A + B) and a white
+// dielectric c ((1 - F) + F0 A + B): the split sum does not conserve energy exactly (A + B < 1 at
+// high roughness), as in every engine that uses it. Alpha as lit has it.
 // `ggx` is the pre-filtered chain in any of envmap.h's mappings (map=); irradiance is a cube.
 #pragma once
 

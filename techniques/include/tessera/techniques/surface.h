@@ -70,6 +70,9 @@ struct Surface {
   glm::mat3 model{1.0f};         ///< moves directions along the surface (tangents)
   glm::mat3 normalMatrix{1.0f};  ///< inverse transpose of `model`: moves normals
   Material material;
+  /// The rest of the scene seen from this surface's centre (a dynamic cube map,
+  /// scene/dynamic_cube.h), when the technique asked for one (Needs::reflectionParameter).
+  const TextureCube* reflection = nullptr;
 };
 
 /// An environment as the techniques use it: radiance (with a mip chain) and its irradiance.

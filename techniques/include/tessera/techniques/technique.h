@@ -87,6 +87,9 @@ struct Needs {
   enum class Environment { none, optional, required } environment = Environment::none;
   /// The material's textures it samples, by glTF name ("baseColorTexture", ...).
   std::vector<std::string> materialTextures;
+  /// A boolean parameter that, when set, asks the renderer for each surface's dynamic cube map
+  /// (Surface::reflection: the other surfaces seen from its centre); empty: never.
+  std::string reflectionParameter;
 };
 
 struct SurfaceDerivatives;

@@ -101,6 +101,8 @@ struct RenderSettings {
   Subdivision subdivision;
   /// Applied to every primitive with NORMAL and TEXCOORD_0 when subdivision is on.
   std::optional<Displacement> displacement;
+  /// A draw (an index into Scene::draws) left out of every frame: a dynamic cube map's own surface.
+  std::optional<size_t> hiddenDraw;
 };
 
 /// The sampler a glTF sampler describes (undefined filters: linear, trilinear).
