@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "glref/gl_or_skip.h"
+#include "llvmpipe_agreement.h"
 #include "tessera/glref/scene_gl.h"
 #include "tessera/raster/target.h"
 #include "tessera/scenes/environment.h"
@@ -20,58 +20,13 @@
 
 using namespace tessera;
 using namespace tessera::scene;
+using tessera::test::Agreement;
+using tessera::test::compareWithGlsl;
 
 namespace {
 
 const std::string kSource = TESSERA_SOURCE_DIR;
 const std::string kAssets = kSource + "/scenes/assets";
-
-struct Agreement {
-  size_t pixels = 0;
-  size_t within1 = 0, within4 = 0;  // largest channel difference <= 1/255, <= 4/255
-  float maxDiff = 0.0f;
-  double meanDiff = 0.0;
-  double fraction1() const { return double(within1) / double(pixels); }
-  double fraction4() const { return double(within4) / double(pixels); }
-};
-
-Agreement compare(glref::Context& gl, const Scene& s, RenderSettings rs, const char* what) {
-  rs.convention = Convention::gl;
-  SceneRenderer r(s, rs);
-  ColorTarget color(rs.width, rs.height, r.targetFormat());
-  DepthTarget depth(rs.width, rs.height);
-  r.render(color, depth);
-  glref::SceneGL ref(gl, s, rs);
-  ref.render();
-  const std::vector<float> g = ref.readFloat();
-  Agreement a;
-  int worstX = 0, worstY = 0;
-  for (int y = 0; y < rs.height; ++y)
-    for (int x = 0; x < rs.width; ++x) {
-      const glm::vec4 t = color.read(x, y);
-      const float* q = &g[(size_t(y) * size_t(rs.width) + size_t(x)) * 4];
-      float d = 0.0f;
-      for (int c = 0; c < 4; ++c)
-        d = std::max(d, std::abs(std::clamp(t[c], 0.0f, 1.0f) - std::clamp(q[c], 0.0f, 1.0f)));
-      ++a.pixels;
-      a.within1 += d <= 1.0f / 255.0f;
-      a.within4 += d <= 4.0f / 255.0f;
-      a.meanDiff += d;
-      if (d > a.maxDiff) a.maxDiff = d, worstX = x, worstY = y;
-    }
-  a.meanDiff /= double(a.pixels);
-  std::printf(
-      "%s vs its GLSL on llvmpipe, %s (%dx%d): %.4f%% of pixels within 1/255, %.4f%% within "
-      "4/255, mean difference %.2e, largest %.4f (%.1f/255) at (%d, %d)\n",
-      rs.technique.c_str(), what, rs.width, rs.height, 100.0 * a.fraction1(), 100.0 * a.fraction4(),
-      a.meanDiff, a.maxDiff, a.maxDiff * 255.0f, worstX, worstY);
-  return a;
-}
-
-#define GL_OR_SKIP(gl)                     \
-  std::string why_;                        \
-  auto gl = glref::Context::create(&why_); \
-  if (!gl) TESSERA_NO_GL_REFERENCE(why_);
 
 std::shared_ptr<const Environment> venice() {
   static const std::shared_ptr<const Environment> e = std::make_shared<Environment>(
@@ -100,12 +55,12 @@ RenderSettings settings(const char* technique) {
 TEST(MirrorLlvmpipe, SphereAndHelmetReflectTheSunset) {
   GL_OR_SKIP(gl);
   const Scene sphere = loadGltf(kSource + "/scenes/generated/UvSphere.gltf");
-  const Agreement a = compare(*gl, sphere, settings("mirror"), "UvSphere");
+  const Agreement a = compareWithGlsl(*gl, sphere, settings("mirror"), "UvSphere");
   EXPECT_GE(a.fraction1(), 0.99);
   EXPECT_GE(a.fraction4(), 0.999);
   EXPECT_LT(a.meanDiff, 2e-4);
   const Scene helmet = loadGltf(kAssets + "/models/FlightHelmet/FlightHelmet.gltf");
-  const Agreement b = compare(*gl, helmet, settings("mirror"), "FlightHelmet");
+  const Agreement b = compareWithGlsl(*gl, helmet, settings("mirror"), "FlightHelmet");
   EXPECT_GE(b.fraction1(), 0.975);
   EXPECT_GE(b.fraction4(), 0.998);
   EXPECT_LT(b.meanDiff, 5e-4);
@@ -118,11 +73,12 @@ TEST(GlassLlvmpipe, SphereRefractsTheSunset) {
   GL_OR_SKIP(gl);
   const Scene sphere = loadGltf(kSource + "/scenes/generated/UvSphere.gltf");
   RenderSettings rs = settings("glass");
-  const Agreement a = compare(*gl, sphere, rs, "UvSphere, Schlick, ior 1.5");
+  const Agreement a = compareWithGlsl(*gl, sphere, rs, "UvSphere, Schlick, ior 1.5");
   EXPECT_GE(a.fraction1(), 0.99);
   EXPECT_GE(a.fraction4(), 0.999);
   rs.params = {{"fresnel", "exact"}, {"ior", "1.33"}, {"dispersion", "0.02"}};
-  const Agreement b = compare(*gl, sphere, rs, "UvSphere, exact, ior 1.33, dispersion 0.02");
+  const Agreement b =
+      compareWithGlsl(*gl, sphere, rs, "UvSphere, exact, ior 1.33, dispersion 0.02");
   EXPECT_GE(b.fraction1(), 0.99);
   EXPECT_GE(b.fraction4(), 0.999);
 }
@@ -138,7 +94,8 @@ TEST(MirrorLlvmpipe, EveryMapping) {
   for (const char* map : {"latlong", "sphere", "paraboloid"}) {
     RenderSettings rs = settings("mirror");
     rs.params = {{"map", map}};
-    const Agreement a = compare(*gl, sphere, rs, (std::string("UvSphere, map=") + map).c_str());
+    const Agreement a =
+        compareWithGlsl(*gl, sphere, rs, (std::string("UvSphere, map=") + map).c_str());
     EXPECT_GE(a.fraction1(), 0.99) << map;
     EXPECT_GE(a.fraction4(), 0.999) << map;
   }
@@ -152,17 +109,17 @@ TEST(MirrorLlvmpipe, EveryMapping) {
 TEST(DiffuseLlvmpipe, HelmetAndNormalMapsUnderTheIrradiance) {
   GL_OR_SKIP(gl);
   const Scene helmet = loadGltf(kAssets + "/models/FlightHelmet/FlightHelmet.gltf");
-  const Agreement a = compare(*gl, helmet, settings("diffuse"), "FlightHelmet");
+  const Agreement a = compareWithGlsl(*gl, helmet, settings("diffuse"), "FlightHelmet");
   EXPECT_GE(a.fraction1(), 0.99);
   EXPECT_GE(a.fraction4(), 0.999);
   const Scene mirror =
       loadGltf(kAssets + "/models/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
-  const Agreement b = compare(*gl, mirror, settings("diffuse"), "NormalTangentMirrorTest");
+  const Agreement b = compareWithGlsl(*gl, mirror, settings("diffuse"), "NormalTangentMirrorTest");
   EXPECT_GE(b.fraction1(), 0.99);
   EXPECT_GE(b.fraction4(), 0.999);
   RenderSettings rs = settings("diffuse");
   rs.params = {{"map", "sphere"}};
-  const Agreement c = compare(*gl, helmet, rs, "FlightHelmet, map=sphere");
+  const Agreement c = compareWithGlsl(*gl, helmet, rs, "FlightHelmet, map=sphere");
   EXPECT_GE(c.fraction1(), 0.99);
   EXPECT_GE(c.fraction4(), 0.999);
 }
@@ -175,18 +132,18 @@ TEST(DiffuseLlvmpipe, HelmetAndNormalMapsUnderTheIrradiance) {
 TEST(GlossyLlvmpipe, PhongLobesOfTheSunset) {
   GL_OR_SKIP(gl);
   const Scene sphere = loadGltf(kSource + "/scenes/generated/UvSphere.gltf");
-  const Agreement a = compare(*gl, sphere, settings("glossy"), "UvSphere, exponent 64");
+  const Agreement a = compareWithGlsl(*gl, sphere, settings("glossy"), "UvSphere, exponent 64");
   EXPECT_GE(a.fraction1(), 0.9999);
   EXPECT_GE(a.fraction4(), 0.9999);
   EXPECT_LT(a.meanDiff, 1e-5);
   const Scene helmet = loadGltf(kAssets + "/models/FlightHelmet/FlightHelmet.gltf");
   RenderSettings rs = settings("glossy");
   rs.params = {{"exponent", "500"}};
-  const Agreement b = compare(*gl, helmet, rs, "FlightHelmet, exponent 500");
+  const Agreement b = compareWithGlsl(*gl, helmet, rs, "FlightHelmet, exponent 500");
   EXPECT_GE(b.fraction1(), 0.9999);
   EXPECT_GE(b.fraction4(), 0.9999);
   rs.params = {{"exponent", "20"}, {"map", "latlong"}};
-  const Agreement c = compare(*gl, sphere, rs, "UvSphere, exponent 20, map=latlong");
+  const Agreement c = compareWithGlsl(*gl, sphere, rs, "UvSphere, exponent 20, map=latlong");
   EXPECT_GE(c.fraction1(), 0.9999);
   EXPECT_GE(c.fraction4(), 0.9999);
 }
@@ -204,17 +161,17 @@ TEST(GlossyLlvmpipe, PhongLobesOfTheSunset) {
 TEST(PbrLlvmpipe, HelmetAndNormalMapsUnderTheSplitSum) {
   GL_OR_SKIP(gl);
   const Scene helmet = loadGltf(kAssets + "/models/FlightHelmet/FlightHelmet.gltf");
-  const Agreement a = compare(*gl, helmet, settings("pbr"), "FlightHelmet");
+  const Agreement a = compareWithGlsl(*gl, helmet, settings("pbr"), "FlightHelmet");
   EXPECT_GE(a.fraction1(), 0.99);
   EXPECT_GE(a.fraction4(), 0.999);
   const Scene mirror =
       loadGltf(kAssets + "/models/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
-  const Agreement b = compare(*gl, mirror, settings("pbr"), "NormalTangentMirrorTest");
+  const Agreement b = compareWithGlsl(*gl, mirror, settings("pbr"), "NormalTangentMirrorTest");
   EXPECT_GE(b.fraction1(), 0.96);
   EXPECT_GE(b.fraction4(), 0.98);
   RenderSettings rs = settings("pbr");
   rs.params = {{"map", "latlong"}};
-  const Agreement c = compare(*gl, helmet, rs, "FlightHelmet, map=latlong");
+  const Agreement c = compareWithGlsl(*gl, helmet, rs, "FlightHelmet, map=latlong");
   EXPECT_GE(c.fraction1(), 0.99);
   EXPECT_GE(c.fraction4(), 0.999);
 }

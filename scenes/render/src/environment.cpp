@@ -55,23 +55,7 @@ glm::dvec3 latLongDirection(glm::dvec2 uv) {
 }
 
 glm::dvec3 cubeTexelDirection(int face, int32_t i, int32_t j, int32_t size) {
-  // (sc, tc) of the texel centre, then the face table of texture_cube.h read backwards.
-  const double sc = 2.0 * (double(i) + 0.5) / double(size) - 1.0;
-  const double tc = 2.0 * (double(j) + 0.5) / double(size) - 1.0;
-  switch (face) {
-    case 0:
-      return {1.0, -tc, -sc};  // +X: sc = -rz, tc = -ry
-    case 1:
-      return {-1.0, -tc, sc};  // -X: sc = +rz, tc = -ry
-    case 2:
-      return {sc, 1.0, tc};  // +Y: sc = +rx, tc = +rz
-    case 3:
-      return {sc, -1.0, -tc};  // -Y: sc = +rx, tc = -rz
-    case 4:
-      return {sc, -tc, 1.0};  // +Z: sc = +rx, tc = -ry
-    default:
-      return {-sc, -tc, -1.0};  // -Z: sc = -rx, tc = -ry
-  }
+  return techniques::env::cubeTexelDirection(face, i, j, size);
 }
 
 const char* environmentLayoutName(EnvironmentLayout l) {

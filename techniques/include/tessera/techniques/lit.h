@@ -153,6 +153,29 @@ struct EnvVS {
   }
 };
 
+/// glTF's roughness, metallic and occlusion at a fragment: the factors times the
+/// metallicRoughnessTexture's G and B, occlusion from its R (or occlusionTexture's), both clamped.
+template <class T>
+struct MetallicRoughness {
+  T roughness, metallic, occlusion;
+};
+template <class T, class In>
+MetallicRoughness<T> metallicRoughness(const Material& m, const In& in) {
+  TESSERA_GLSL_TYPES(T);
+  T roughness = m.roughness, metallic = m.metallic, occlusion = 1.0f;
+  if (m.metallicRoughness) {
+    const vec4 mr = texture(m.metallicRoughness.map, in.metallicRoughnessUv);
+    roughness = roughness * mr.y;
+    metallic = metallic * mr.z;
+    if (m.occlusionInMetallicRoughness) occlusion = 1.0f + m.occlusionStrength * (mr.x - 1.0f);
+  }
+  if (m.occlusion && !m.occlusionInMetallicRoughness) {
+    const T ao = texture(m.occlusion.map, in.occlusionUv).x;
+    occlusion = 1.0f + m.occlusionStrength * (ao - 1.0f);
+  }
+  return {clamp(roughness, 0.0f, 1.0f), clamp(metallic, 0.0f, 1.0f), occlusion};
+}
+
 template <bool kAlphaMask>
 struct EnvFS {
   const Material* m;
@@ -167,20 +190,8 @@ struct EnvFS {
     const vec3 v = light->orthographic ? vec3(light->towardsViewer)
                                        : safeNormalize(vec3(light->eye) - in.position);
 
-    // Material: roughness in G and metallic in B of metallicRoughnessTexture, occlusion in R.
-    T roughness = m->roughness, metallic = m->metallic, occlusion = 1.0f;
-    if (m->metallicRoughness) {
-      const vec4 mr = texture(m->metallicRoughness.map, in.metallicRoughnessUv);
-      roughness = roughness * mr.y;
-      metallic = metallic * mr.z;
-      if (m->occlusionInMetallicRoughness) occlusion = 1.0f + m->occlusionStrength * (mr.x - 1.0f);
-    }
-    if (m->occlusion && !m->occlusionInMetallicRoughness) {
-      const T ao = texture(m->occlusion.map, in.occlusionUv).x;
-      occlusion = 1.0f + m->occlusionStrength * (ao - 1.0f);
-    }
-    roughness = clamp(roughness, 0.0f, 1.0f);
-    metallic = clamp(metallic, 0.0f, 1.0f);
+    const MetallicRoughness<T> mr = metallicRoughness<T>(*m, in);
+    const T roughness = mr.roughness, metallic = mr.metallic, occlusion = mr.occlusion;
 
     const T nv = dot(n, v);
     const vec3 r = n * (2.0f * nv) - v;  // reflect(-v, n)

@@ -51,20 +51,8 @@ struct FS {
     const vec3 n = lit::shadingNormal<T>(*m, in, frag.gl_FrontFacing);
     const vec3 v = -incident<T>(u->viewer, in.position);
 
-    // Material: roughness in G and metallic in B of metallicRoughnessTexture, occlusion in R.
-    T roughness = m->roughness, metallic = m->metallic, occlusion = 1.0f;
-    if (m->metallicRoughness) {
-      const vec4 mr = texture(m->metallicRoughness.map, in.metallicRoughnessUv);
-      roughness = roughness * mr.y;
-      metallic = metallic * mr.z;
-      if (m->occlusionInMetallicRoughness) occlusion = 1.0f + m->occlusionStrength * (mr.x - 1.0f);
-    }
-    if (m->occlusion && !m->occlusionInMetallicRoughness) {
-      const T ao = texture(m->occlusion.map, in.occlusionUv).x;
-      occlusion = 1.0f + m->occlusionStrength * (ao - 1.0f);
-    }
-    roughness = clamp(roughness, 0.0f, 1.0f);
-    metallic = clamp(metallic, 0.0f, 1.0f);
+    const lit::MetallicRoughness<T> mr = lit::metallicRoughness<T>(*m, in);
+    const T roughness = mr.roughness, metallic = mr.metallic, occlusion = mr.occlusion;
 
     const T nv = dot(n, v);
     const vec3 r = n * (2.0f * nv) - v;  // reflect(-v, n)
