@@ -1,5 +1,7 @@
 #include "env.h"
 
+#include "cli_util.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -245,13 +248,6 @@ struct PendingFiles {
   }
 };
 
-std::string lowerExt(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
-
 /// OUT with `suffix` before the extension.
 std::string withSuffix(const std::string& out, const std::string& suffix) {
   const fs::path p(out);
@@ -263,7 +259,7 @@ std::string withSuffix(const std::string& out, const std::string& suffix) {
 template <class F>
 void writeTexels(PendingFiles& pending, const std::string& path, int32_t width, int32_t height,
                  bool linear, const F& f) {
-  const bool png = lowerExt(path) == ".png";
+  const bool png = lowerExtension(path) == ".png";
   ColorTarget target(width, height, png ? Format::rgba8Unorm : Format::rgba32Float);
   for (int32_t y = 0; y < height; ++y)
     for (int32_t x = 0; x < width; ++x) {
@@ -349,22 +345,19 @@ class Stages {
   template <class F>
   auto run(const char* name, const F& f) {
     const auto t0 = std::chrono::steady_clock::now();
-    current_ = name;
+    bar_ = std::make_unique<ProgressBar>(progress_, std::string("tessera env: ") + name,
+                                         std::chrono::milliseconds(500));
     auto r = f();
-    clearProgress();
+    bar_.reset();
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     times_.emplace_back(name, s);
     return r;
   }
+  /// The running stage's progress bar as a callback (drawn after half a second, on a terminal).
   env::Progress progress() {
     if (!progress_) return {};
     return [this](double fraction) {
-      const int width = 30, filled = std::clamp(int(fraction * width + 0.5), 0, width);
-      std::fprintf(stderr, "\rtessera env: %s [%s%s] %3d%%", current_,
-                   std::string(size_t(filled), '#').c_str(),
-                   std::string(size_t(width - filled), ' ').c_str(), int(fraction * 100.0 + 0.5));
-      std::fflush(stderr);
-      shown_ = true;
+      if (bar_) bar_->update(fraction);
     };
   }
   void report() const {
@@ -378,14 +371,9 @@ class Stages {
   }
 
  private:
-  void clearProgress() {
-    if (shown_) std::fprintf(stderr, "\r\033[K");
-    shown_ = false;
-  }
   const Args& o_;
   bool progress_;
-  bool shown_ = false;
-  const char* current_ = "";
+  std::unique_ptr<ProgressBar> bar_;
   std::vector<std::pair<const char*, double>> times_;
 };
 
