@@ -5,6 +5,7 @@ add_library(tessera_raster STATIC
   src/clip.cpp
   src/pipeline.cpp
   src/projection.cpp
+  src/render_pass.cpp
   src/render_to_texture.cpp
   src/resolve_avx2.cpp
   src/setup.cpp

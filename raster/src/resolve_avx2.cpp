@@ -95,7 +95,8 @@ uint64_t resolveTriangleAvx2(const ResolveJob& j) {
         z = _mm256_min_ps(_mm256_max_ps(z, minD), maxD);
         __m256 pass = cov;
         if (j.depthTest) {
-          float* row = j.depth + int64_t(j.flipY ? j.height - 1 - y : y) * j.depthPitch + bx;
+          float* row = j.depth + int64_t((j.flipY ? j.height - 1 - y : y) - j.originY) * j.depthPitch +
+                       (bx - j.originX);
           const __m256i m = _mm256_castps_si256(cov);
           const __m256 stored = inTarget ? _mm256_loadu_ps(row) : _mm256_maskload_ps(row, m);
           pass = _mm256_and_ps(cov, compare(j.compareOp, z, stored));

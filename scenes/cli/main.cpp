@@ -136,6 +136,8 @@ options:
   --threads N           worker threads (default: all cores)
   --repeat N            time N frames after one warm-up; prints one JSON line on stdout
   --scalar              use the scalar reference lanes instead of SIMD (same bytes)
+  --per-draw            each draw straight into the targets, not the frame's one render pass
+                        (same bytes; for measuring what the pass buys)
   --quiet               no progress or notes on stderr
   --pixel X,Y           print the pixel's history on stdout (output-image coordinates, (0, 0)
                         top-left): every fragment, what happened to it, its inputs, texture
@@ -300,6 +302,8 @@ void applyOption(Options& o, const std::vector<std::string>& args, size_t& i) {
     o.json = true;
   } else if (a == "--scalar") {
     o.scalar = true;
+  } else if (a == "--per-draw") {
+    o.settings.renderPass = false;
   } else if (a == "--env-from") {
     const std::string v = value();
     o.envFrom = techniques::env::parseMapping(v);
@@ -736,6 +740,7 @@ void run(const Options& o) {
     j["h"] = o.settings.height;
     j["threads"] = threadCount();
     j["simd"] = simdEnabled();
+    j["render_pass"] = o.settings.renderPass;
     j["avx2"] = detail::avx2Enabled();  // the AVX2 kernels (on CPUs that have AVX2)
     j["view"] = scene::viewName(o.settings.view);
     j["technique"] = o.settings.view == scene::View::shaded ? o.settings.technique : "";

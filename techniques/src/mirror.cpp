@@ -2,6 +2,9 @@
 // dynamic=1, each surface reflects its own dynamic cube map of the rest of the scene instead.
 #include "tessera/techniques/mirror.h"
 
+#include <map>
+#include <mutex>
+
 #include "env_program.h"
 #include "tessera/raster/pipeline.h"
 #include "tessera/techniques/technique.h"
@@ -25,11 +28,10 @@ class MirrorProgram final : public EnvProgram {
   DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
                    PixelTrace* trace) const override {
     if (s.reflection) {
-      // dynamic=1: this surface's own cube of the rest of the scene.
-      mirror::Uniforms own = u_;
-      own.env = {};
-      own.env.cube = {s.reflection, {}};
-      return tessera::drawTraceable(call, fb, lit::EnvVS{&s}, mirror::FS{&own}, trace);
+      // dynamic=1: this surface's own cube of the rest of the scene, in uniforms that live as
+      // long as the program (a draw recorded into a render pass reads them when the pass ends).
+      return tessera::drawTraceable(call, fb, lit::EnvVS{&s}, mirror::FS{&own(s.reflection)},
+                                    trace);
     }
     return tessera::drawTraceable(call, fb, lit::EnvVS{&s}, mirror::FS{&u_}, trace);
   }
@@ -48,7 +50,18 @@ class MirrorProgram final : public EnvProgram {
   }
 
  private:
+  const mirror::Uniforms& own(const TextureCube* reflection) const {
+    const std::lock_guard<std::mutex> lock(ownMutex_);
+    auto [it, added] = own_.try_emplace(reflection, u_);
+    if (added) {
+      it->second.env = {};
+      it->second.env.cube = {reflection, {}};
+    }
+    return it->second;
+  }
   mirror::Uniforms u_;
+  mutable std::mutex ownMutex_;
+  mutable std::map<const TextureCube*, mirror::Uniforms> own_;  // per dynamic cube
 };
 
 }  // namespace

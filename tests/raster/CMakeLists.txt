@@ -7,6 +7,7 @@ tessera_test(test_raster
   test_state.cpp
   test_threading.cpp
   test_render_to_texture.cpp
+  test_render_pass.cpp
 )
 # The GPU tessellator's invariants (its llvmpipe comparison is in tests/glref_compare).
 tessera_test(test_tessellator_gpu test_tessellator_gpu.cpp)

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -191,6 +192,43 @@ TEST(cli, RepeatPrintsOneJsonLine) {
   EXPECT_EQ(j["frames"], 3);
   EXPECT_GT(j["ms_per_frame"].get<double>(), 0.0);
   EXPECT_TRUE(fs::exists(dir / "box.png"));
+}
+
+TEST(cli, TheFramesRenderPassGivesTheBytesOfDrawingEachDrawInTurn) {
+  // Default scenes that take the pass through its paths: glTF materials with a blended one and a
+  // doubleSided one, an environment's background and pre-filtered maps, a dynamic cube per draw,
+  // the tessellation stage with displacement, a ray-marching technique, GL's window rows, float
+  // output. `--per-draw` draws each draw straight into the targets (the render before the pass).
+  TempDir dir;
+  const std::string defaults = std::string(TESSERA_SOURCE_DIR) + "/scenes/defaults/";
+  struct Case {
+    std::string scene;
+    std::vector<std::string> extra;
+  };
+  const std::vector<Case> cases = {
+      {"flighthelmet.json", {}},
+      {"flighthelmet.json", {"--convention", "gl", "--linear"}},
+      {"flighthelmet-venice.json", {}},
+      {"flighthelmet-mirror-venice.json", {"--param", "dynamic=1"}},
+      {"uvsphere-cobblestones.json", {}},
+      {"uvsphere-relief.json", {}},
+      {"normaltangentmirror-emnm.json", {"--view", "depth"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.scene);
+    std::vector<std::string> args = {"render", defaults + c.scene, "--size", "97x61", "--quiet"};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    std::vector<std::string> pass = args, perDraw = args;
+    pass.insert(pass.end(), {"-o", dir / "pass.exr"});
+    perDraw.insert(perDraw.end(), {"--per-draw", "-o", dir / "draws.exr"});
+    const Result a = runTessera(pass), b = runTessera(perDraw);
+    ASSERT_EQ(a.status, 0) << a.err;
+    ASSERT_EQ(b.status, 0) << b.err;
+    const tessera::scene::Image ia = readImage(dir / "pass.exr"), ib = readImage(dir / "draws.exr");
+    ASSERT_EQ(ia.data.size(), ib.data.size());
+    EXPECT_TRUE(ia.data == ib.data) << "the images differ";
+    EXPECT_TRUE(std::any_of(ia.data.begin(), ia.data.end(), [](uint8_t v) { return v != 0; }));
+  }
 }
 
 TEST(cli, ProgressAndNotesOnlyOnStderr) {

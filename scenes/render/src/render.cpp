@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <limits>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include "tessera/scenes/dynamic_cube.h"
@@ -776,9 +778,23 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth, const Pr
                                 PixelTrace* trace) const {
   const Impl& m = *impl_;
   const View view = m.settings.view;
-  color.clear(clearColor());
-  depth.clear(1.0f);
+  // The frame is one render pass (raster/render_pass.h): every draw is set up and binned as it
+  // comes, then each tile is done once for all of them. A traced frame draws each draw at once
+  // instead (the trace follows the pixel draw by draw), and so does the wireframe view, whose
+  // edges are drawn into the attachments between the draws and the background. The tiles run the
+  // same code either way: the same bytes.
+  std::optional<RenderPass> pass;
   Framebuffer fb{&color, &depth};
+  if (m.settings.renderPass && !trace && view != View::wireframe) {
+    pass.emplace(fb, clearColor(), 1.0f);
+    fb = pass->framebuffer();
+  } else {
+    color.clear(clearColor());
+    depth.clear(1.0f);
+  }
+  // What the recorded draws' functors point at, kept until the pass ends.
+  std::deque<techniques::TessellatedSurface> generatedKept;
+  std::deque<DrawData> tessellatedKept;
   DrawStats total;
   size_t done = 0;
   const bool background = m.program && m.program->hasBackground();
@@ -805,23 +821,23 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth, const Pr
     DrawCall call;
     call.state = m.states[i];
     // Tessellation replaces the draw's vertices and triangles by the generated ones.
-    std::optional<techniques::TessellatedSurface> generated;
-    DrawData tessellatedDraw;
     const DrawData* dp = &file;
     std::span<const uint32_t> indices = file.prim->indices;
     m.tessTotals.inputTriangles += indices.size() / 3;
     if (tessellated) {
       const auto t0 = std::chrono::steady_clock::now();
-      generated = m.tessellate(file, call.state);
+      techniques::TessellatedSurface& generated =
+          generatedKept.emplace_back(m.tessellate(file, call.state));
       m.tessTotals.milliseconds +=
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      if (generated->stats.capped) ++m.tessTotals.cappedDraws;
+      if (generated.stats.capped) ++m.tessTotals.cappedDraws;
+      DrawData& tessellatedDraw = tessellatedKept.emplace_back();
       tessellatedDraw.prim = file.prim;
-      tessellatedDraw.surface = generated->surface;
+      tessellatedDraw.surface = generated.surface;
       tessellatedDraw.surface.reflection = file.surface.reflection;
       dp = &tessellatedDraw;
-      indices = generated->indices;
-      call.primitiveIds = generated->primitiveIds.data();
+      indices = generated.indices;
+      call.primitiveIds = generated.primitiveIds.data();
     }
     m.tessTotals.triangles += indices.size() / 3;
     const DrawData& d = *dp;
@@ -889,6 +905,7 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth, const Pr
     for (const WireframeMesh& w : wires)
       drawWireframe(color, depth, w, m.settings.convention, glm::vec4(1.0f));
   if (background && m.opaqueDraws == m.order.size()) drawBackground();
+  if (pass) total += pass->end();
   return total;
 }
 

@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
@@ -36,6 +37,7 @@
 #include "tessera/raster/clip.h"
 #include "tessera/raster/fragment.h"
 #include "tessera/raster/quad.h"
+#include "tessera/raster/render_pass.h"
 #include "tessera/raster/resolve_avx2.h"
 #include "tessera/raster/setup.h"
 #include "tessera/raster/state.h"
@@ -128,8 +130,9 @@ inline void outputToWindow(const TargetView& tv, int32_t x, int32_t y, int32_t& 
 }
 
 /// The AVX2 pass 1's view of triangle `t` in a tile (resolve_avx2.h).
-inline ResolveJob resolveJob(const DrawPlan& plan, const TriangleSetup& t, const PixelRect& area,
-                             uint32_t* winner, int32_t ox, int32_t oy, uint32_t k) {
+inline ResolveJob resolveJob(const DrawPlan& plan, const TargetView& tv, const TriangleSetup& t,
+                             const PixelRect& area, uint32_t* winner, int32_t ox, int32_t oy,
+                             uint32_t k) {
   ResolveJob j;
   for (int e = 0; e < 3; ++e) {
     j.edgeC[e] = t.edge[e].c;
@@ -143,11 +146,11 @@ inline ResolveJob resolveJob(const DrawPlan& plan, const TriangleSetup& t, const
   j.x0 = std::max(t.bbox.x0, area.x0), j.y0 = std::max(t.bbox.y0, area.y0);
   j.x1 = std::min(t.bbox.x1, area.x1), j.y1 = std::min(t.bbox.y1, area.y1);
   j.minDepth = plan.shade.minDepth, j.maxDepth = plan.shade.maxDepth;
-  const TargetView& tv = plan.target;
   j.depth = tv.depth;
   j.depthPitch = int64_t(tv.depthPitch);
   j.width = tv.width, j.height = tv.height;
   j.flipY = tv.flipY;
+  j.originX = tv.originX, j.originY = tv.originY;
   j.depthTest = plan.shade.depth.testEnable && tv.depth;
   j.depthWrite = plan.shade.depth.writeEnable;
   j.compareOp = int(plan.shade.depth.compareOp);
@@ -157,8 +160,12 @@ inline ResolveJob resolveJob(const DrawPlan& plan, const TriangleSetup& t, const
   return j;
 }
 
+/// Rasterizes, shades and merges the triangles of the draw binned to `tile`, writing through `tv`:
+/// the framebuffer itself (a draw outside a render pass) or the tile's own buffers in a render
+/// pass (render_pass.h). Either way the same operations in the same order: the same bytes.
 template <class T, class VS, class FS, class Trace>
-DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Trace* trace) {
+void runTile(const DrawPlan& plan, const DrawScratch& scratch, const FS& fs, Trace* trace,
+             size_t tile, const TargetView& tv, DrawStats& stats) {
   using VF = std::invoke_result_t<const VS&, uint32_t, glm::vec4&>;
   using VT = typename varyings_of<VF>::template type<T>;
   static_assert(sizeof(VT) == sizeof(VF) * (sizeof(T) / sizeof(float)),
@@ -167,8 +174,6 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
   if constexpr (Trace::enabled) outputToWindow(plan.target, trace->x, trace->y, traceX, traceY);
 
   const TileGrid& grid = plan.grid;
-  std::vector<DrawStats>& tileStats = scratch.tileStats;
-  tileStats.assign(size_t(grid.count()), DrawStats{});
   const SetupChunk* chunks = scratch.chunks.data();
   const size_t chunkCount = scratch.chunkCount;
   // Hidden-surface removal (as tile-based GPUs do it): when the result of a pixel is simply the
@@ -182,7 +187,7 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
   // Pass 1 on rows of eight pixels where the CPU has AVX2 (resolve_avx2.h: the same results).
   const bool avx2Resolve = hsr && avx2Enabled();
 
-  parallelFor(size_t(grid.count()), [&](size_t tile) {
+  {
     const int32_t tx = int32_t(tile) % grid.tilesX, ty = int32_t(tile) / grid.tilesX;
     const int32_t ox = grid.originX + tx * kTileSize, oy = grid.originY + ty * kTileSize;
     PixelRect area;
@@ -190,12 +195,11 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
     area.y0 = std::max(oy, plan.bounds.y0);
     area.x1 = std::min(ox + kTileSize - 1, plan.bounds.x1);
     area.y1 = std::min(oy + kTileSize - 1, plan.bounds.y1);
-    DrawStats& stats = tileStats[tile];
     bool any = false;
     for (size_t c = 0; c < chunkCount && !any; ++c)
       any = chunks[c].binOffset[tile] != chunks[c].binOffset[tile + 1];
     if (!any) return;  // nothing binned here
-    QuadShader<T, VT, FS, Trace> shader(plan.shade, fs, plan.target, trace, traceX, traceY);
+    QuadShader<T, VT, FS, Trace> shader(plan.shade, fs, tv, trace, traceX, traceY);
     auto rowsOf = [&](int32_t qy) { return shader.rows(qy); };
     auto forEachTriangle = [&](auto&& body) {
       uint32_t k = 0;
@@ -248,7 +252,7 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
         if constexpr (!Trace::enabled && std::is_same_v<T, simd::qfloat>) {
           if (avx2Resolve) {
             stats.earlyRejected +=
-                resolveTriangleAvx2(resolveJob(plan, t, area, winner.data(), ox, oy, k));
+                resolveTriangleAvx2(resolveJob(plan, tv, t, area, winner.data(), ox, oy, k));
             return;
           }
         }
@@ -257,7 +261,7 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
               shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy, stats);
             });
       });
-      if (!used.empty() && plan.target.color) {
+      if (!used.empty() && tv.color) {
         // Pass 2: every quad of the region, once per triangle that owns some of its pixels, on
         // exactly those lanes. Each pixel is written once, so the order of these calls cannot
         // matter. (Depth-only draws are done after pass 1.)
@@ -286,11 +290,46 @@ DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Tra
       throw;
     }
     reset();
+  }
+}
+
+/// All tiles of a draw outside a render pass, in parallel, straight into the framebuffer.
+template <class T, class VS, class FS, class Trace>
+DrawStats runTiles(const DrawPlan& plan, DrawScratch& scratch, const FS& fs, Trace* trace) {
+  std::vector<DrawStats>& tileStats = scratch.tileStats;
+  tileStats.assign(size_t(plan.grid.count()), DrawStats{});
+  parallelFor(size_t(plan.grid.count()), [&](size_t tile) {
+    runTile<T, VS>(plan, scratch, fs, trace, tile, plan.target, tileStats[tile]);
   });
   DrawStats total;
   for (const DrawStats& s : tileStats) total += s;  // tile order: deterministic
   return total;
 }
+
+/// A draw recorded into a render pass: its plan and front-end results, and a copy of its fragment
+/// functor, until the pass runs its tiles.
+struct RecordedDraw {
+  DrawPlan plan;
+  std::unique_ptr<ScratchLease> scratch;
+  virtual ~RecordedDraw() = default;
+  /// runTile() for this draw.
+  virtual void runTile(size_t tile, const TargetView& tv, DrawStats& stats) const = 0;
+};
+
+template <class VS, class FS>
+struct RecordedDrawOf final : RecordedDraw {
+  RecordedDrawOf(const FS& f, bool s) : fs(f), simd(s) {}
+  FS fs;
+  bool simd;  // the lanes chosen when the draw was recorded
+  void runTile(size_t tile, const TargetView& tv, DrawStats& stats) const override {
+    NoTrace* none = nullptr;
+    if (simd) {
+      detail::runTile<simd::qfloat, VS>(plan, **scratch, fs, none, tile, tv, stats);
+    } else {
+      detail::runTile<scalar::qfloat, VS>(plan, **scratch, fs, none, tile, tv, stats);
+    }
+  }
+};
 
 }  // namespace detail
 
@@ -331,8 +370,13 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
   const PinnedFloatingPoint pinned;  // the caller's rounding mode and FTZ/DAZ change nothing
   const uint32_t count = call.indexType == IndexType::none ? call.vertexCount : call.indexCount;
   detail::DrawPlan plan = detail::planDraw(call, fb, uint32_t(sizeof(VF) / sizeof(float)));
-  const detail::ScratchLease lease;
-  detail::DrawScratch& scratch = *lease;
+  if constexpr (Trace::enabled) {
+    if (fb.pass)
+      throw std::invalid_argument(
+          "draw: a traced draw cannot be recorded into a render pass (trace without one)");
+  }
+  auto lease = std::make_unique<detail::ScratchLease>();
+  detail::DrawScratch& scratch = **lease;
   VertexStageOutput& vertices = scratch.vertices;
   vertices.primitiveId.clear();
   assembleTriangles(call.state.topology, call.state.raster.provokingVertex, call.indexType,
@@ -357,16 +401,25 @@ DrawStats draw(const DrawCall& call, const Framebuffer& fb, const VS& vs, const 
                                   trace->nextSequence);
   }
   DrawStats stats;
-  if (simdEnabled()) {
-    stats = detail::runTiles<simd::qfloat, VS>(plan, scratch, fs, trace);
-  } else {
-    stats = detail::runTiles<scalar::qfloat, VS>(plan, scratch, fs, trace);
-  }
   stats.triangles = vertices.triangles.size() / 3;  // after tessellation
   for (size_t c = 0; c < scratch.chunkCount; ++c) {
     stats.clipped += scratch.chunks[c].clipped;
     stats.dropped += scratch.chunks[c].dropped;
     stats.setupTriangles += scratch.chunks[c].triangles.size();
+  }
+  if constexpr (!Trace::enabled) {
+    if (fb.pass) {  // the tiles run when the pass ends (render_pass.h)
+      auto recorded = std::make_unique<detail::RecordedDrawOf<VS, FS>>(fs, simdEnabled());
+      recorded->plan = std::move(plan);
+      recorded->scratch = std::move(lease);
+      fb.pass->record(std::move(recorded));
+      return stats;
+    }
+  }
+  if (simdEnabled()) {
+    stats += detail::runTiles<simd::qfloat, VS>(plan, scratch, fs, trace);
+  } else {
+    stats += detail::runTiles<scalar::qfloat, VS>(plan, scratch, fs, trace);
   }
   return stats;
 }

@@ -13,6 +13,7 @@
 // The lane type T decides SIMD or scalar; the arithmetic is identical.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
@@ -65,12 +66,17 @@ struct TargetView {
   size_t depthPitch = 0;  // floats
   int32_t width = 0, height = 0;
   bool flipY = false;  // GL: window row y is picture row height - 1 - y
+  // The pixel that color and depth point at: (0, 0) for the whole target, the tile's first pixel
+  // for a render pass's tile buffers (which hold window rows, flipY false). width and height stay
+  // the target's.
+  int32_t originX = 0, originY = 0;
   int32_t pictureRow(int32_t y) const { return flipY ? height - 1 - y : y; }
   uint8_t* colorAt(int32_t x, int32_t y) const {
-    return color + size_t(pictureRow(y)) * colorPitch + size_t(x) * colorBpp;
+    return color + ptrdiff_t(pictureRow(y) - originY) * ptrdiff_t(colorPitch) +
+           ptrdiff_t(x - originX) * ptrdiff_t(colorBpp);
   }
   float* depthAt(int32_t x, int32_t y) const {
-    return depth + size_t(pictureRow(y)) * depthPitch + size_t(x);
+    return depth + ptrdiff_t(pictureRow(y) - originY) * ptrdiff_t(depthPitch) + (x - originX);
   }
 };
 

@@ -31,6 +31,7 @@ struct ResolveJob {
   int64_t depthPitch;  // floats
   int32_t width, height;
   bool flipY;
+  int32_t originX, originY;  // the pixel `depth` points at (TargetView::originX/Y)
   bool depthTest, depthWrite;  // depthTest: enabled and a depth buffer is bound
   int compareOp;               // CompareOp
   // The tile's winner buffer (kTileSize x kTileSize, origin (ox, oy)) and this triangle's index.

@@ -98,10 +98,15 @@ class DepthTarget {
   std::vector<float> data_;
 };
 
+class RenderPass;
+
 /// The attachments a draw writes. Either may be null (no colour: depth-only pass).
 struct Framebuffer {
   ColorTarget* color = nullptr;
   DepthTarget* depth = nullptr;
+  /// When set, draws on this framebuffer are recorded into the pass (render_pass.h) and done, for
+  /// all of them at once, when it ends; null: each draw is done before draw() returns.
+  RenderPass* pass = nullptr;
 };
 
 /// Writes a colour target through OpenImageIO; the format follows the extension (.png, .exr, .hdr,

@@ -103,6 +103,10 @@ struct RenderSettings {
   std::optional<Displacement> displacement;
   /// A draw (an index into Scene::draws) left out of every frame: a dynamic cube map's own surface.
   std::optional<size_t> hiddenDraw;
+  /// Draws the frame as one render pass (raster/render_pass.h: binned per frame, tile-local
+  /// buffers). false: each draw straight into the targets, one after another. Same bytes; the
+  /// switch exists to prove it and to measure what the pass buys.
+  bool renderPass = true;
 };
 
 /// The sampler a glTF sampler describes (undefined filters: linear, trilinear).
