@@ -112,6 +112,7 @@ DrawStats RenderPass::end() {
     RenderPass& p;
     ~Reset() {
       p.draws_.clear();
+      p.kept_.clear();
       for (std::vector<uint32_t>& d : p.tileDraws_) d.clear();
       p.clearColor_.reset();
       p.clearDepth_.reset();

@@ -405,9 +405,11 @@ class ReliefPrewarpProgram final : public DetailProgram {
   DrawStats render(const DrawCall& call, const Framebuffer& fb, const Surface& s,
                    PixelTrace* trace) const override {
     const PrewarpedImage w = warp(call, s);
-    const Texture2D warped = prewarpTexture(w);
+    // Made for this draw: a render pass (raster/render_pass.h) shades it after render() returns.
+    const auto warped = std::make_shared<const Texture2D>(prewarpTexture(w));
+    if (fb.pass) fb.pass->keep(warped);
     ReliefPrewarpFS fs;
-    fs.warped = {&warped, nearest()};
+    fs.warped = {warped.get(), nearest()};
     fs.uvOrigin = w.uvOrigin;
     fs.uvExtent = w.uvExtent();
     return drawWith(call, fb, s, fs, trace);

@@ -8,7 +8,7 @@ target_link_libraries(bench_sampler PRIVATE tessera_shading benchmark::benchmark
 
 if(TARGET tessera_glscene)
   add_executable(bench_scenes bench_scenes.cpp)
-  target_link_libraries(bench_scenes PRIVATE tessera_glscene)
+  target_link_libraries(bench_scenes PRIVATE tessera_glscene nlohmann_json::nlohmann_json)
   target_compile_definitions(bench_scenes PRIVATE TESSERA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 endif()
 

@@ -109,7 +109,9 @@ TEST(DynamicCube, LookingThroughItReproducesTheDirectRender) {
     // The background is a lookup in the environment's own cube (256 per face, sharp HDR edges):
     // through the capture it is resampled twice, which no capture can undo; the sphere is the
     // capture's test there.
-    if (!withEnvironment) EXPECT_GE(fraction, 0.99);
+    if (!withEnvironment) {
+      EXPECT_GE(fraction, 0.99);
+    }
   }
 }
 

@@ -18,7 +18,8 @@
 // Rules of a pass:
 //   - every draw on pass.framebuffer() is recorded, from one thread at a time;
 //   - whatever a recorded draw's fragment functor reads (textures, uniforms, the surface it points
-//     at) must stay valid until end(): the functor itself is copied;
+//     at) must stay valid until end(): the functor itself is copied (keep() holds an object for
+//     the pass);
 //   - all draws use one convention (the tiles are in its window coordinates);
 //   - a traced draw (trace.h) is not recorded: trace a frame with draws outside a pass;
 //   - the attachments hold their final values only after end(); destroying a pass that was not
@@ -66,6 +67,10 @@ class RenderPass {
   /// A functor's exception is rethrown here, with the draws dropped.
   DrawStats end();
 
+  /// Keeps `object` alive until the pass ends: something a recorded draw's functor reads that
+  /// its recorder would otherwise free when it returns (a texture made for that one draw, say).
+  void keep(std::shared_ptr<const void> object) { kept_.push_back(std::move(object)); }
+
   /// Used by draw() (pipeline.h): takes a recorded draw. Throws std::invalid_argument for a draw
   /// on other attachments or in another convention than the pass's, before taking it.
   void record(std::unique_ptr<detail::RecordedDraw> draw);
@@ -81,6 +86,7 @@ class RenderPass {
   bool stream_ = false;                 // write tiles back with non-temporal stores
   std::optional<Convention> convention_;
   std::vector<std::unique_ptr<detail::RecordedDraw>> draws_;
+  std::vector<std::shared_ptr<const void>> kept_;
   std::vector<std::vector<uint32_t>> tileDraws_;  // per tile: the draws binned there, in order
 };
 
