@@ -88,7 +88,7 @@ void writeManyDraws(const std::string& path, int draws, int perDraw) {
                                            y0 + size * float(r) / float(rows), z});
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < cols; ++c) {
-        const uint32_t a = uint32_t(v0) + uint32_t(r * (cols + 1) + c), b = a + 1,
+        const uint32_t a = uint32_t(r * (cols + 1) + c), b = a + 1,
                        e = a + uint32_t(cols + 1), f = e + 1;
         indices.insert(indices.end(), {a, b, f, a, f, e});
       }
