@@ -9,9 +9,9 @@
 
 namespace tessera {
 
-void assembleTriangles(Topology topology, ProvokingVertex provoking, IndexType indexType,
-                       const void* indices, uint32_t count, uint32_t vertexCount,
-                       std::vector<uint32_t>& out) {
+void assembleTrianglesInOrder(Topology topology, ProvokingVertex provoking, IndexType indexType,
+                              const void* indices, uint32_t count, uint32_t vertexCount,
+                              std::vector<uint32_t>& out) {
   auto index = [&](uint32_t i) -> uint32_t {
     uint32_t v;
     switch (indexType) {
@@ -78,6 +78,75 @@ void assembleTriangles(Topology topology, ProvokingVertex provoking, IndexType i
       }
       break;
   }
+}
+
+void assembleTriangles(Topology topology, ProvokingVertex provoking, IndexType indexType,
+                       const void* indices, uint32_t count, uint32_t vertexCount,
+                       std::vector<uint32_t>& out) {
+  if (indexType != IndexType::none && !indices && count > 0)
+    throw std::invalid_argument("indexed draw without an index buffer");
+  const size_t triangles =
+      topology == Topology::triangleList ? count / 3 : (count >= 3 ? count - 2 : 0);
+  constexpr size_t kBlock = 16384;  // triangles per parallel item
+  if (triangles < kBlock) {         // one item: no reason to leave the calling thread
+    assembleTrianglesInOrder(topology, provoking, indexType, indices, count, vertexCount, out);
+    return;
+  }
+  out.resize(triangles * 3);
+  const bool first = provoking == ProvokingVertex::first;
+  const size_t blocks = (triangles + kBlock - 1) / kBlock;
+  std::vector<uint8_t> bad(blocks, 0);  // a block saw an index past the vertices
+  auto fetch = [&](uint32_t i) -> uint32_t {
+    switch (indexType) {
+      case IndexType::u8:
+        return static_cast<const uint8_t*>(indices)[i];
+      case IndexType::u16:
+        return static_cast<const uint16_t*>(indices)[i];
+      case IndexType::u32:
+        return static_cast<const uint32_t*>(indices)[i];
+      default:
+        return i;
+    }
+  };
+  parallelFor(blocks, [&](size_t b) {
+    const size_t end = std::min(triangles, (b + 1) * kBlock);
+    uint32_t largest = 0;
+    for (size_t t = b * kBlock; t < end; ++t) {
+      // The positions assembleTrianglesInOrder reads for triangle t, in its order.
+      const uint32_t i = uint32_t(t);
+      uint32_t p[3] = {0, 0, 0};
+      switch (topology) {
+        case Topology::triangleList:
+          p[0] = 3 * i, p[1] = 3 * i + 1, p[2] = 3 * i + 2;
+          break;
+        case Topology::triangleStrip: {
+          const bool odd = i & 1;
+          if (first || !odd) {
+            p[0] = i, p[1] = i + (odd ? 2 : 1), p[2] = i + (odd ? 1 : 2);
+          } else {
+            p[0] = i + 1, p[1] = i, p[2] = i + 2;
+          }
+          break;
+        }
+        case Topology::triangleFan:
+          if (first) {
+            p[0] = i + 1, p[1] = i + 2, p[2] = 0;
+          } else {
+            p[0] = 0, p[1] = i + 1, p[2] = i + 2;
+          }
+          break;
+      }
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = fetch(p[k]);
+        largest = std::max(largest, v);
+        out[t * 3 + size_t(k)] = v;
+      }
+    }
+    bad[b] = largest >= vertexCount;
+  });
+  // An index past the vertices: the in-order pass names the first, as it always has.
+  if (std::find(bad.begin(), bad.end(), 1) != bad.end())
+    assembleTrianglesInOrder(topology, provoking, indexType, indices, count, vertexCount, out);
 }
 
 namespace {

@@ -136,3 +136,49 @@ TEST(Setup, ZeroAreaAndCulling) {
   p.convention = Convention::gl;
   EXPECT_FALSE(setupTriangle(p, ccw, t));
 }
+
+// Input assembly in parallel blocks (large draws) against its in-order twin: the same triangle
+// list for every topology, provoking vertex and index type, and the same error naming the same
+// first bad index.
+TEST(InputAssembly, ParallelBlocksMatchTheInOrderTwin) {
+  std::mt19937 rng(3);
+  const uint32_t count = 100003;  // several blocks, and a list's count not a multiple of 3
+  for (IndexType type : {IndexType::none, IndexType::u8, IndexType::u16, IndexType::u32}) {
+    const uint32_t vertices = type == IndexType::u8 ? 256 : type == IndexType::none ? count : 60000;
+    std::vector<uint8_t> i8(count);
+    std::vector<uint16_t> i16(count);
+    std::vector<uint32_t> i32(count);
+    for (uint32_t i = 0; i < count; ++i) {
+      const uint32_t v = rng() % vertices;
+      i8[i] = uint8_t(v), i16[i] = uint16_t(v), i32[i] = v;
+    }
+    const void* data = type == IndexType::u8    ? static_cast<const void*>(i8.data())
+                       : type == IndexType::u16 ? static_cast<const void*>(i16.data())
+                       : type == IndexType::u32 ? static_cast<const void*>(i32.data())
+                                                : nullptr;
+    for (Topology topo : {Topology::triangleList, Topology::triangleStrip, Topology::triangleFan}) {
+      for (ProvokingVertex pv : {ProvokingVertex::first, ProvokingVertex::last}) {
+        SCOPED_TRACE(testing::Message() << "type " << int(type) << " topology " << int(topo)
+                                        << " provoking " << int(pv));
+        std::vector<uint32_t> a, b;
+        assembleTriangles(topo, pv, type, data, count, vertices, a);
+        assembleTrianglesInOrder(topo, pv, type, data, count, vertices, b);
+        EXPECT_EQ(a.size(),
+                  topo == Topology::triangleList ? size_t(count / 3 * 3) : size_t(count - 2) * 3);
+        EXPECT_TRUE(a == b);
+      }
+    }
+  }
+  // A bad index in the last block and another in the first: both name the first.
+  std::vector<uint32_t> idx(count, 5);
+  idx[99000] = 70000;
+  idx[17] = 60001;
+  std::vector<uint32_t> out;
+  try {
+    assembleTriangles(Topology::triangleList, ProvokingVertex::first, IndexType::u32, idx.data(),
+                      count, 60000, out);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "index 17 is 60001, not below the vertex count 60000");
+  }
+}

@@ -196,9 +196,10 @@ TEST(cli, RepeatPrintsOneJsonLine) {
 
 TEST(cli, TheFramesRenderPassGivesTheBytesOfDrawingEachDrawInTurn) {
   // Default scenes that take the pass through its paths: glTF materials with a blended one and a
-  // doubleSided one, an environment's background and pre-filtered maps, a dynamic cube per draw,
-  // the tessellation stage with displacement, a ray-marching technique, GL's window rows, float
-  // output. `--per-draw` draws each draw straight into the targets (the render before the pass).
+  // doubleSided one, an environment's background and pre-filtered maps, the tessellation stage
+  // with displacement, a ray-marching technique, GL's window rows, float output. `--per-draw`
+  // draws each draw straight into the targets (the render before the pass). (Dynamic cubes: the
+  // DynamicCube tests, whose frames are passes.)
   TempDir dir;
   const std::string defaults = std::string(TESSERA_SOURCE_DIR) + "/scenes/defaults/";
   struct Case {
@@ -209,7 +210,6 @@ TEST(cli, TheFramesRenderPassGivesTheBytesOfDrawingEachDrawInTurn) {
       {"flighthelmet.json", {}},
       {"flighthelmet.json", {"--convention", "gl", "--linear"}},
       {"flighthelmet-venice.json", {}},
-      {"flighthelmet-mirror-venice.json", {"--param", "dynamic=1"}},
       {"uvsphere-cobblestones.json", {}},
       {"uvsphere-relief.json", {}},
       {"normaltangentmirror-emnm.json", {"--view", "depth"}},

@@ -80,9 +80,14 @@ void assembleChunk(const AssemblyParams& params, const VertexStageOutput& vertic
 
 /// Input assembly: expands a topology (and an optional index buffer) into a triangle list in
 /// `out` (replacing its contents). Throws std::invalid_argument when an index is not below
-/// vertexCount (naming the position).
+/// vertexCount (naming the position). Large draws are assembled in parallel blocks.
 void assembleTriangles(Topology topology, ProvokingVertex provoking, IndexType indexType,
                        const void* indices, uint32_t count, uint32_t vertexCount,
                        std::vector<uint32_t>& out);
+/// The same, one index after another on the calling thread: the plain twin (and the error path,
+/// so that the message names the same first bad index).
+void assembleTrianglesInOrder(Topology topology, ProvokingVertex provoking, IndexType indexType,
+                              const void* indices, uint32_t count, uint32_t vertexCount,
+                              std::vector<uint32_t>& out);
 
 }  // namespace tessera
