@@ -135,8 +135,16 @@ ScratchLease::ScratchLease() {
 }
 
 ScratchLease::~ScratchLease() {
+  // A render pass of many draws holds a scratch per draw until it ends; the pool keeps enough of
+  // them for the next frames' large draws and frees the rest.
+  constexpr size_t kKept = 64;
   ScratchPool& p = scratchPool();
-  std::lock_guard<std::mutex> lock(p.m);
+  std::unique_lock<std::mutex> lock(p.m);
+  if (p.free.size() >= kKept) {
+    lock.unlock();
+    delete scratch_;
+    return;
+  }
   p.free.emplace_back(scratch_);
 }
 

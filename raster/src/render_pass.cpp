@@ -116,6 +116,7 @@ DrawStats RenderPass::end() {
       for (std::vector<uint32_t>& d : p.tileDraws_) d.clear();
       p.clearColor_.reset();
       p.clearDepth_.reset();
+      p.convention_.reset();
     }
   } reset{*this};
   const bool flipY = convention_ == Convention::gl;

@@ -274,3 +274,50 @@ TEST(RenderPass, AFunctorsExceptionEndsThePass) {
   drawOne(draws[0], pass.framebuffer());
   EXPECT_GT(pass.end().quads, 0u);
 }
+
+namespace {
+
+// The frame's draws with a viewport offset into the target and one scissored off it, drawn into
+// `fb` (a pass's framebuffer or the attachments themselves) in two halves; a pass ends after
+// each half, so the second starts from what the first wrote back.
+void twoHalves(const Framebuffer& fb, RenderPass* pass) {
+  std::vector<Draw> draws = frame(Convention::vulkan);
+  for (size_t i = 0; i < draws.size(); ++i) {
+    if (i % 5 == 1) draws[i].state.viewport = Viewport{40.5f, -13.0f, 200.0f, 150.0f, 0.0f, 1.0f};
+    if (i == 7) draws[i].state.scissor = Rect{5000, 5000, 10, 10};  // nothing to draw
+  }
+  for (size_t i = 0; i < draws.size(); ++i) {
+    drawOne(draws[i], fb);
+    if (pass && i == draws.size() / 2) pass->end();
+  }
+  if (pass) pass->end();
+}
+
+}  // namespace
+
+TEST(RenderPass, ColourOnlyDepthOnlyViewportsAndASecondEnd) {
+  for (int attachments : {1, 2, 3}) {  // colour, depth, both
+    SCOPED_TRACE(attachments);
+    ColorTarget c1(301, 203, Format::rgba16Float), c2 = c1;
+    DepthTarget d1(301, 203), d2 = d1;
+    fillPattern(c1, d1);
+    fillPattern(c2, d2);
+    Framebuffer direct{attachments & 1 ? &c1 : nullptr, attachments & 2 ? &d1 : nullptr};
+    Framebuffer attached{attachments & 1 ? &c2 : nullptr, attachments & 2 ? &d2 : nullptr};
+    twoHalves(direct, nullptr);
+    RenderPass pass(attached);
+    twoHalves(pass.framebuffer(), &pass);
+    EXPECT_EQ(0, std::memcmp(c1.data(), c2.data(), 203 * c1.rowPitch()));
+    EXPECT_EQ(0, std::memcmp(d1.data(), d2.data(), 301 * 203 * sizeof(float)));
+  }
+}
+
+TEST(RenderPass, LargeFloatTargetsWrittenBackWithStreamingStores) {
+  // 1499 x 1001 rgba32Float is 24 MB: written back with non-temporal stores (rows 16-byte
+  // aligned or not, as the odd width makes them).
+  for (Format f : {Format::rgba32Float, Format::rgba16Float}) {
+    SCOPED_TRACE(int(f));
+    expectSame(render(Convention::gl, f, false, true, 2, true, 1499, 1001),
+               render(Convention::gl, f, true, true, 2, true, 1499, 1001), "pass");
+  }
+}

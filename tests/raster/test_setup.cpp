@@ -169,6 +169,19 @@ TEST(InputAssembly, ParallelBlocksMatchTheInOrderTwin) {
       }
     }
   }
+  // A bad index only in a later block: the parallel pass sees it, and the in-order one names it.
+  {
+    std::vector<uint32_t> idx(count, 5);
+    idx[70001] = 60000;
+    std::vector<uint32_t> out;
+    try {
+      assembleTriangles(Topology::triangleStrip, ProvokingVertex::last, IndexType::u32, idx.data(),
+                        count, 60000, out);
+      FAIL() << "no error";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_STREQ(e.what(), "index 70001 is 60000, not below the vertex count 60000");
+    }
+  }
   // A bad index in the last block and another in the first: both name the first.
   std::vector<uint32_t> idx(count, 5);
   idx[99000] = 70000;

@@ -213,6 +213,10 @@ TEST(cli, TheFramesRenderPassGivesTheBytesOfDrawingEachDrawInTurn) {
       {"uvsphere-cobblestones.json", {}},
       {"uvsphere-relief.json", {}},
       {"normaltangentmirror-emnm.json", {"--view", "depth"}},
+      {"plane-relief-prewarp.json", {}},  // a texture made per draw (RenderPass::keep)
+      {"flighthelmet-overdraw.json", {}},  // additive blending, no depth test
+      {"boxtextured.json", {"--view", "lod"}},
+      {"flighthelmet.json", {"--view", "primitive", "--convention", "gl"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.scene);

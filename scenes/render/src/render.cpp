@@ -798,7 +798,7 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth, const Pr
   DrawStats total;
   size_t done = 0;
   const bool background = m.program && m.program->hasBackground();
-  const size_t steps = m.order.size() + (background ? 1 : 0);
+  const size_t steps = m.order.size() + (background ? 1 : 0) + (pass ? 1 : 0);  // + the tiles
   uint32_t drawIndex = 0;  // the trace's: draws and the background in the order they are made
   auto drawBackground = [&] {
     if (trace) {
@@ -905,7 +905,10 @@ DrawStats SceneRenderer::render(ColorTarget& color, DepthTarget& depth, const Pr
     for (const WireframeMesh& w : wires)
       drawWireframe(color, depth, w, m.settings.convention, glm::vec4(1.0f));
   if (background && m.opaqueDraws == m.order.size()) drawBackground();
-  if (pass) total += pass->end();
+  if (pass) {
+    total += pass->end();
+    if (progress) progress(++done, steps);
+  }
   return total;
 }
 

@@ -80,25 +80,27 @@ struct TargetView {
   }
 };
 
-/// The target rows of one quad row: window rows qy (lanes 0, 1) and qy + 1 (lanes 2, 3), at x = 0.
+/// The target rows of one quad row: window rows qy (lanes 0, 1) and qy + 1 (lanes 2, 3), at x = x0.
 /// When qy + 1 lies outside the target (odd heights), both point at row qy.
 struct QuadRows {
-  uint8_t* color[2] = {nullptr, nullptr};
+  uint8_t* color[2] = {nullptr, nullptr};  // at x = x0
   float* depth[2] = {nullptr, nullptr};
+  int32_t x0 = 0;        // the target view's originX: the pointers never point before its memory
   bool bothRows = true;  // row qy + 1 exists
 };
 
 inline QuadRows quadRows(const TargetView& tv, int32_t qy) {
   QuadRows r;
+  r.x0 = tv.originX;
   r.bothRows = qy + 1 < tv.height;
   const int32_t y1 = r.bothRows ? qy + 1 : qy;
   if (tv.color) {
-    r.color[0] = tv.colorAt(0, qy);
-    r.color[1] = tv.colorAt(0, y1);
+    r.color[0] = tv.colorAt(tv.originX, qy);
+    r.color[1] = tv.colorAt(tv.originX, y1);
   }
   if (tv.depth) {
-    r.depth[0] = tv.depthAt(0, qy);
-    r.depth[1] = tv.depthAt(0, y1);
+    r.depth[0] = tv.depthAt(tv.originX, qy);
+    r.depth[1] = tv.depthAt(tv.originX, y1);
   }
   return r;
 }
@@ -306,14 +308,14 @@ class QuadShader {
   static unsigned popcount4(unsigned m) { return (0x4332322132212110ull >> ((m & 15u) * 4)) & 15u; }
 
   float* depthLane(const QuadRows& rows, int32_t qx, int lane) const {
-    return rows.depth[lane >> 1] + qx + (lane & 1);
+    return rows.depth[lane >> 1] + (qx - rows.x0) + (lane & 1);
   }
   uint8_t* colorLane(const QuadRows& rows, int32_t qx, int lane) const {
-    return rows.color[lane >> 1] + size_t(qx + (lane & 1)) * tv_.colorBpp;
+    return rows.color[lane >> 1] + size_t(qx - rows.x0 + (lane & 1)) * tv_.colorBpp;
   }
 
   T loadDepth(const QuadRows& rows, int32_t qx, unsigned mask, bool full) const {
-    if (full) return T::load2x2(rows.depth[0] + qx, rows.depth[1] + qx);
+    if (full) return T::load2x2(rows.depth[0] + (qx - rows.x0), rows.depth[1] + (qx - rows.x0));
     // Lanes outside the target read the first covered lane's pixel instead (never written).
     alignas(16) float d[4];
     const int first = __builtin_ctz(mask);
@@ -325,7 +327,7 @@ class QuadShader {
     if (full) {
       // The tile owns all four pixels: write back the old values where the mask is clear.
       (mask == 15u ? z : select(qbool_for<T>::fromBits(mask), z, stored))
-          .store2x2(rows.depth[0] + qx, rows.depth[1] + qx);
+          .store2x2(rows.depth[0] + (qx - rows.x0), rows.depth[1] + (qx - rows.x0));
       return;
     }
     alignas(16) float zs[4];
@@ -342,8 +344,8 @@ class QuadShader {
       // operand order), packed R lowest.
       auto unorm = [](T v) { return toInt(min(max(v, T(0.0f)), T(1.0f)) * T(255.0f) + T(0.5f)); };
       I px = unorm(c.x) | (unorm(c.y) << 8) | (unorm(c.z) << 16) | (unorm(c.w) << 24);
-      auto* r0 = reinterpret_cast<uint32_t*>(rows.color[0]) + qx;
-      auto* r1 = reinterpret_cast<uint32_t*>(rows.color[1]) + qx;
+      auto* r0 = reinterpret_cast<uint32_t*>(rows.color[0]) + (qx - rows.x0);
+      auto* r1 = reinterpret_cast<uint32_t*>(rows.color[1]) + (qx - rows.x0);
       if (full) {
         if (mask == 15u) {
           px.store2x2(r0, r1);  // the whole quad: no need to read what is there

@@ -62,9 +62,10 @@ class RenderPass {
   size_t recordedDraws() const { return draws_.size(); }
 
   /// Does the recorded draws and writes the tiles back: the fragment-stage counts of all draws
-  /// (each draw() returned its front end's). The pass can then record a new set of draws, which
-  /// start from what the attachments hold (the clear values apply to the first end() only).
-  /// A functor's exception is rethrown here, with the draws dropped.
+  /// (each draw() returned its front end's). The pass can then record a new set of draws, in any
+  /// convention, which start from what the attachments hold (the clear values apply to the first
+  /// end() only). A functor's exception is rethrown here, with the draws dropped; the tiles that
+  /// finished are written back, and the others are left as the attachments held them.
   DrawStats end();
 
   /// Keeps `object` alive until the pass ends: something a recorded draw's functor reads that
