@@ -9,84 +9,89 @@
 
 namespace tessera {
 
+namespace {
+
+// Element i of the index buffer (without one: i itself).
+uint32_t fetchIndex(IndexType type, const void* indices, uint32_t i) {
+  switch (type) {
+    case IndexType::u8:
+      return static_cast<const uint8_t*>(indices)[i];
+    case IndexType::u16:
+      return static_cast<const uint16_t*>(indices)[i];
+    case IndexType::u32:
+      return static_cast<const uint32_t*>(indices)[i];
+    default:
+      return i;
+  }
+}
+
+size_t triangleCount(Topology topology, uint32_t count) {
+  return topology == Topology::triangleList ? count / 3 : (count >= 3 ? count - 2 : 0);
+}
+
+// The index-buffer positions triangle i reads, in order.
+void trianglePositions(Topology topology, bool provokingFirst, uint32_t i, uint32_t p[3]) {
+  switch (topology) {
+    case Topology::triangleList:
+      p[0] = 3 * i, p[1] = 3 * i + 1, p[2] = 3 * i + 2;
+      break;
+    case Topology::triangleStrip: {
+      // Vulkan's order (i, i+1+i%2, i+2-i%2) keeps vertex i first; with the last vertex
+      // provoking, GL's order (i+1, i, i+2) for odd i keeps i+2 last. Same winding either way.
+      const bool odd = i & 1;
+      if (provokingFirst || !odd) {
+        p[0] = i, p[1] = i + (odd ? 2 : 1), p[2] = i + (odd ? 1 : 2);
+      } else {
+        p[0] = i + 1, p[1] = i, p[2] = i + 2;
+      }
+      break;
+    }
+    case Topology::triangleFan:
+      // Vulkan: (i+1, i+2, 0); with the last vertex provoking: (0, i+1, i+2), a rotation.
+      if (provokingFirst) {
+        p[0] = i + 1, p[1] = i + 2, p[2] = 0;
+      } else {
+        p[0] = 0, p[1] = i + 1, p[2] = i + 2;
+      }
+      break;
+  }
+}
+
+void checkIndexBuffer(IndexType indexType, const void* indices, uint32_t count) {
+  if (indexType != IndexType::none && !indices && count > 0)
+    throw std::invalid_argument("indexed draw without an index buffer");
+}
+
+}  // namespace
+
 void assembleTrianglesInOrder(Topology topology, ProvokingVertex provoking, IndexType indexType,
                               const void* indices, uint32_t count, uint32_t vertexCount,
                               std::vector<uint32_t>& out) {
-  auto index = [&](uint32_t i) -> uint32_t {
-    uint32_t v;
-    switch (indexType) {
-      case IndexType::u8:
-        v = static_cast<const uint8_t*>(indices)[i];
-        break;
-      case IndexType::u16:
-        v = static_cast<const uint16_t*>(indices)[i];
-        break;
-      case IndexType::u32:
-        v = static_cast<const uint32_t*>(indices)[i];
-        break;
-      default:
-        v = i;
-        break;
-    }
-    if (v >= vertexCount) {
-      throw std::invalid_argument("index " + std::to_string(i) + " is " + std::to_string(v) +
-                                  ", not below the vertex count " + std::to_string(vertexCount));
-    }
-    return v;
-  };
-  if (indexType != IndexType::none && !indices && count > 0)
-    throw std::invalid_argument("indexed draw without an index buffer");
+  checkIndexBuffer(indexType, indices, count);
+  const size_t triangles = triangleCount(topology, count);
   out.clear();
+  out.reserve(triangles * 3);
   const bool first = provoking == ProvokingVertex::first;
-  switch (topology) {
-    case Topology::triangleList:
-      out.reserve(count / 3 * 3);
-      for (uint32_t i = 0; i + 2 < count; i += 3) {
-        out.push_back(index(i));
-        out.push_back(index(i + 1));
-        out.push_back(index(i + 2));
+  for (uint32_t t = 0; t < triangles; ++t) {
+    uint32_t p[3] = {0, 0, 0};
+    trianglePositions(topology, first, t, p);
+    for (uint32_t position : p) {
+      const uint32_t v = fetchIndex(indexType, indices, position);
+      if (v >= vertexCount) {
+        throw std::invalid_argument("index " + std::to_string(position) + " is " +
+                                    std::to_string(v) + ", not below the vertex count " +
+                                    std::to_string(vertexCount));
       }
-      break;
-    case Topology::triangleStrip:
-      // Vulkan's order (i, i+1+i%2, i+2-i%2) keeps vertex i first; with the last vertex
-      // provoking, GL's order (i+1, i, i+2) for odd i keeps i+2 last. Same winding either way.
-      for (uint32_t i = 0; i + 2 < count; ++i) {
-        bool odd = i & 1;
-        if (first || !odd) {
-          out.push_back(index(i));
-          out.push_back(index(i + (odd ? 2 : 1)));
-          out.push_back(index(i + (odd ? 1 : 2)));
-        } else {
-          out.push_back(index(i + 1));
-          out.push_back(index(i));
-          out.push_back(index(i + 2));
-        }
-      }
-      break;
-    case Topology::triangleFan:
-      // Vulkan: (i+1, i+2, 0); with the last vertex provoking: (0, i+1, i+2), a rotation.
-      for (uint32_t i = 0; i + 2 < count; ++i) {
-        if (first) {
-          out.push_back(index(i + 1));
-          out.push_back(index(i + 2));
-          out.push_back(index(0));
-        } else {
-          out.push_back(index(0));
-          out.push_back(index(i + 1));
-          out.push_back(index(i + 2));
-        }
-      }
-      break;
+      out.push_back(v);
+    }
   }
 }
 
 void assembleTriangles(Topology topology, ProvokingVertex provoking, IndexType indexType,
                        const void* indices, uint32_t count, uint32_t vertexCount,
                        std::vector<uint32_t>& out) {
-  if (indexType != IndexType::none && !indices && count > 0)
-    throw std::invalid_argument("indexed draw without an index buffer");
-  const size_t triangles =
-      topology == Topology::triangleList ? count / 3 : (count >= 3 ? count - 2 : 0);
+  checkIndexBuffer(indexType, indices, count);
+  const size_t triangles = triangleCount(topology, count);
   constexpr size_t kBlock = 16384;  // triangles per parallel item
   if (triangles < kBlock) {         // one item: no reason to leave the calling thread
     assembleTrianglesInOrder(topology, provoking, indexType, indices, count, vertexCount, out);
@@ -96,48 +101,14 @@ void assembleTriangles(Topology topology, ProvokingVertex provoking, IndexType i
   const bool first = provoking == ProvokingVertex::first;
   const size_t blocks = (triangles + kBlock - 1) / kBlock;
   std::vector<uint8_t> bad(blocks, 0);  // a block saw an index past the vertices
-  auto fetch = [&](uint32_t i) -> uint32_t {
-    switch (indexType) {
-      case IndexType::u8:
-        return static_cast<const uint8_t*>(indices)[i];
-      case IndexType::u16:
-        return static_cast<const uint16_t*>(indices)[i];
-      case IndexType::u32:
-        return static_cast<const uint32_t*>(indices)[i];
-      default:
-        return i;
-    }
-  };
   parallelFor(blocks, [&](size_t b) {
     const size_t end = std::min(triangles, (b + 1) * kBlock);
     uint32_t largest = 0;
     for (size_t t = b * kBlock; t < end; ++t) {
-      // The positions assembleTrianglesInOrder reads for triangle t, in its order.
-      const uint32_t i = uint32_t(t);
       uint32_t p[3] = {0, 0, 0};
-      switch (topology) {
-        case Topology::triangleList:
-          p[0] = 3 * i, p[1] = 3 * i + 1, p[2] = 3 * i + 2;
-          break;
-        case Topology::triangleStrip: {
-          const bool odd = i & 1;
-          if (first || !odd) {
-            p[0] = i, p[1] = i + (odd ? 2 : 1), p[2] = i + (odd ? 1 : 2);
-          } else {
-            p[0] = i + 1, p[1] = i, p[2] = i + 2;
-          }
-          break;
-        }
-        case Topology::triangleFan:
-          if (first) {
-            p[0] = i + 1, p[1] = i + 2, p[2] = 0;
-          } else {
-            p[0] = 0, p[1] = i + 1, p[2] = i + 2;
-          }
-          break;
-      }
+      trianglePositions(topology, first, uint32_t(t), p);
       for (int k = 0; k < 3; ++k) {
-        const uint32_t v = fetch(p[k]);
+        const uint32_t v = fetchIndex(indexType, indices, p[k]);
         largest = std::max(largest, v);
         out[t * 3 + size_t(k)] = v;
       }

@@ -8,18 +8,23 @@
 
 namespace tessera::detail {
 
-DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride) {
-  const PipelineState& st = call.state;
+void framebufferExtent(const Framebuffer& fb, const char* who, int32_t& w, int32_t& h) {
   if (!fb.color && !fb.depth)
-    throw std::invalid_argument("draw: the framebuffer has no attachment");
-  int32_t w = fb.color ? fb.color->width() : fb.depth->width();
-  int32_t h = fb.color ? fb.color->height() : fb.depth->height();
+    throw std::invalid_argument(std::string(who) + ": the framebuffer has no attachment");
+  w = fb.color ? fb.color->width() : fb.depth->width();
+  h = fb.color ? fb.color->height() : fb.depth->height();
   if (fb.color && fb.depth && (fb.depth->width() != w || fb.depth->height() != h)) {
-    throw std::invalid_argument("draw: colour target " + std::to_string(w) + "x" +
+    throw std::invalid_argument(std::string(who) + ": colour target " + std::to_string(w) + "x" +
                                 std::to_string(h) + " and depth target " +
                                 std::to_string(fb.depth->width()) + "x" +
                                 std::to_string(fb.depth->height()) + " differ in size");
   }
+}
+
+DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride) {
+  const PipelineState& st = call.state;
+  int32_t w = 0, h = 0;
+  framebufferExtent(fb, "draw", w, h);
   if (w <= 0 || h <= 0) throw std::invalid_argument("draw: empty target");
   const int s = st.raster.subPixelBits;
   if (s < 1 || s > 8) {

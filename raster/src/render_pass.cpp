@@ -50,17 +50,7 @@ constexpr size_t kStreamBytes = size_t(4) << 20;
 RenderPass::RenderPass(const Framebuffer& fb, std::optional<glm::vec4> clearColor,
                        std::optional<float> clearDepth)
     : fb_{fb.color, fb.depth, this}, clearColor_(clearColor), clearDepth_(clearDepth) {
-  // The same checks as a draw's (planDraw), with no draw yet.
-  if (!fb.color && !fb.depth)
-    throw std::invalid_argument("render pass: the framebuffer has no attachment");
-  width_ = fb.color ? fb.color->width() : fb.depth->width();
-  height_ = fb.color ? fb.color->height() : fb.depth->height();
-  if (fb.color && fb.depth && (fb.depth->width() != width_ || fb.depth->height() != height_)) {
-    throw std::invalid_argument("render pass: colour target " + std::to_string(width_) + "x" +
-                                std::to_string(height_) + " and depth target " +
-                                std::to_string(fb.depth->width()) + "x" +
-                                std::to_string(fb.depth->height()) + " differ in size");
-  }
+  detail::framebufferExtent(fb, "render pass", width_, height_);  // as a draw checks it
   grid_.tilesX = (width_ + kTileSize - 1) / kTileSize;
   grid_.tilesY = (height_ + kTileSize - 1) / kTileSize;
   tileDraws_.resize(size_t(grid_.count()));

@@ -169,29 +169,26 @@ TEST(InputAssembly, ParallelBlocksMatchTheInOrderTwin) {
       }
     }
   }
-  // A bad index only in a later block: the parallel pass sees it, and the in-order one names it.
-  {
-    std::vector<uint32_t> idx(count, 5);
-    idx[70001] = 60000;
+  // The first bad index is named, wherever the blocks found one.
+  auto expectError = [&](Topology topology, ProvokingVertex pv, const std::vector<uint32_t>& idx,
+                         const char* message) {
     std::vector<uint32_t> out;
     try {
-      assembleTriangles(Topology::triangleStrip, ProvokingVertex::last, IndexType::u32, idx.data(),
-                        count, 60000, out);
+      assembleTriangles(topology, pv, IndexType::u32, idx.data(), count, 60000, out);
       FAIL() << "no error";
     } catch (const std::invalid_argument& e) {
-      EXPECT_STREQ(e.what(), "index 70001 is 60000, not below the vertex count 60000");
+      EXPECT_STREQ(e.what(), message);
     }
-  }
+  };
+  // A bad index only in a later block: the parallel pass sees it, and the in-order one names it.
+  std::vector<uint32_t> late(count, 5);
+  late[70001] = 60000;
+  expectError(Topology::triangleStrip, ProvokingVertex::last, late,
+              "index 70001 is 60000, not below the vertex count 60000");
   // A bad index in the last block and another in the first: both name the first.
-  std::vector<uint32_t> idx(count, 5);
-  idx[99000] = 70000;
-  idx[17] = 60001;
-  std::vector<uint32_t> out;
-  try {
-    assembleTriangles(Topology::triangleList, ProvokingVertex::first, IndexType::u32, idx.data(),
-                      count, 60000, out);
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "index 17 is 60001, not below the vertex count 60000");
-  }
+  std::vector<uint32_t> both(count, 5);
+  both[99000] = 70000;
+  both[17] = 60001;
+  expectError(Topology::triangleList, ProvokingVertex::first, both,
+              "index 17 is 60001, not below the vertex count 60000");
 }

@@ -86,6 +86,9 @@ struct DrawPlan {
 };
 
 DrawPlan planDraw(const DrawCall& call, const Framebuffer& fb, uint32_t stride);
+/// The framebuffer's width and height; throws std::invalid_argument ("WHO: ...") when it has no
+/// attachment or its two differ in size.
+void framebufferExtent(const Framebuffer& fb, const char* who, int32_t& w, int32_t& h);
 
 /// Memory a draw needs between its stages. Taken from a pool for the length of one draw and then
 /// handed to the next, so that a frame of many draws does not allocate (and page-fault) its
@@ -187,110 +190,107 @@ void runTile(const DrawPlan& plan, const DrawScratch& scratch, const FS& fs, Tra
   // Pass 1 on rows of eight pixels where the CPU has AVX2 (resolve_avx2.h: the same results).
   const bool avx2Resolve = hsr && avx2Enabled();
 
-  {
-    const int32_t tx = int32_t(tile) % grid.tilesX, ty = int32_t(tile) / grid.tilesX;
-    const int32_t ox = grid.originX + tx * kTileSize, oy = grid.originY + ty * kTileSize;
-    PixelRect area;
-    area.x0 = std::max(ox, plan.bounds.x0);
-    area.y0 = std::max(oy, plan.bounds.y0);
-    area.x1 = std::min(ox + kTileSize - 1, plan.bounds.x1);
-    area.y1 = std::min(oy + kTileSize - 1, plan.bounds.y1);
-    bool any = false;
-    for (size_t c = 0; c < chunkCount && !any; ++c)
-      any = chunks[c].binOffset[tile] != chunks[c].binOffset[tile + 1];
-    if (!any) return;  // nothing binned here
-    QuadShader<T, VT, FS, Trace> shader(plan.shade, fs, tv, trace, traceX, traceY);
-    auto rowsOf = [&](int32_t qy) { return shader.rows(qy); };
-    auto forEachTriangle = [&](auto&& body) {
-      uint32_t k = 0;
-      for (size_t c = 0; c < chunkCount; ++c) {
-        const SetupChunk& chunk = chunks[c];
-        for (uint32_t i = chunk.binOffset[tile]; i < chunk.binOffset[tile + 1]; ++i, ++k)
-          body(chunk.triangles[chunk.binItems[i]], chunk.varyings.data(), k);
-      }
-    };
-    if (!hsr) {
-      forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t) {
-        const float* v = vary + t.varyings;
-        rasterizeTriangle<T>(t, area, rowsOf,
-                             [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
-                               shader.shade(t, v, qx, qy, mask, rows, stats);
-                             });
-      });
-      return;
+  const int32_t tx = int32_t(tile) % grid.tilesX, ty = int32_t(tile) / grid.tilesX;
+  const int32_t ox = grid.originX + tx * kTileSize, oy = grid.originY + ty * kTileSize;
+  PixelRect area;
+  area.x0 = std::max(ox, plan.bounds.x0);
+  area.y0 = std::max(oy, plan.bounds.y0);
+  area.x1 = std::min(ox + kTileSize - 1, plan.bounds.x1);
+  area.y1 = std::min(oy + kTileSize - 1, plan.bounds.y1);
+  bool any = false;
+  for (size_t c = 0; c < chunkCount && !any; ++c)
+    any = chunks[c].binOffset[tile] != chunks[c].binOffset[tile + 1];
+  if (!any) return;  // nothing binned here
+  QuadShader<T, VT, FS, Trace> shader(plan.shade, fs, tv, trace, traceX, traceY);
+  auto rowsOf = [&](int32_t qy) { return shader.rows(qy); };
+  auto forEachTriangle = [&](auto&& body) {
+    uint32_t k = 0;
+    for (size_t c = 0; c < chunkCount; ++c) {
+      const SetupChunk& chunk = chunks[c];
+      for (uint32_t i = chunk.binOffset[tile]; i < chunk.binOffset[tile + 1]; ++i, ++k)
+        body(chunk.triangles[chunk.binItems[i]], chunk.varyings.data(), k);
     }
-    // Pass 1: depth test and depth writes, recording which triangle owns each pixel.
-    struct Owner {
-      const TriangleSetup* t;
-      const float* varyings;
-    };
-    // The winner buffer is all ~0u between tiles: each tile resets what it wrote, so a tile with
-    // a few small triangles neither clears nor scans the whole 64x64 buffer.
-    thread_local std::vector<uint32_t> winner;
-    thread_local std::vector<Owner> owners;
-    if (winner.size() != size_t(kTileSize) * kTileSize)
-      winner.assign(size_t(kTileSize) * kTileSize, ~0u);
-    owners.clear();
-    PixelRect used;  // union of the triangles' bounding boxes within the tile
-    used.x0 = area.x1 + 1, used.y0 = area.y1 + 1, used.x1 = area.x0 - 1, used.y1 = area.y0 - 1;
-    // Clears what this tile wrote (the union of its triangles' boxes, widened to whole quads).
-    auto reset = [&] {
-      if (used.empty()) return;
-      const int32_t x0 = used.x0 & ~1, x1 = used.x1 | 1;
-      for (int32_t y = used.y0 & ~1; y <= (used.y1 | 1); ++y) {
-        uint32_t* row = winner.data() + size_t(y - oy) * kTileSize;
-        std::fill(row + (x0 - ox), row + (x1 - ox) + 1, ~0u);
-      }
-    };
-    try {
-      forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t k) {
-        owners.push_back({&t, vary + t.varyings});
-        used.x0 = std::min(used.x0, std::max(t.bbox.x0, area.x0));
-        used.y0 = std::min(used.y0, std::max(t.bbox.y0, area.y0));
-        used.x1 = std::max(used.x1, std::min(t.bbox.x1, area.x1));
-        used.y1 = std::max(used.y1, std::min(t.bbox.y1, area.y1));
-        if constexpr (!Trace::enabled && std::is_same_v<T, simd::qfloat>) {
-          if (avx2Resolve) {
-            stats.earlyRejected +=
-                resolveTriangleAvx2(resolveJob(plan, tv, t, area, winner.data(), ox, oy, k));
-            return;
-          }
-        }
-        rasterizeTriangle<T>(
-            t, area, rowsOf, [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
-              shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy, stats);
-            });
-      });
-      if (!used.empty() && tv.color) {
-        // Pass 2: every quad of the region, once per triangle that owns some of its pixels, on
-        // exactly those lanes. Each pixel is written once, so the order of these calls cannot
-        // matter. (Depth-only draws are done after pass 1.)
-        for (int32_t qy = used.y0 & ~1; qy <= used.y1; qy += 2) {
-          const QuadRows rows = rowsOf(qy);
-          const uint32_t* w0 = winner.data() + size_t(qy - oy) * kTileSize;
-          const uint32_t* w1 = w0 + kTileSize;
-          for (int32_t qx = used.x0 & ~1; qx <= used.x1; qx += 2) {
-            const size_t x = size_t(qx - ox);
-            uint32_t id[4] = {w0[x], w0[x + 1], w1[x], w1[x + 1]};
-            unsigned left = (id[0] != ~0u ? 1u : 0u) | (id[1] != ~0u ? 2u : 0u) |
-                            (id[2] != ~0u ? 4u : 0u) | (id[3] != ~0u ? 8u : 0u);
-            while (left) {
-              const uint32_t k = id[__builtin_ctz(left)];
-              unsigned own = 0;
-              for (int i = 0; i < 4; ++i) own |= (id[i] == k ? 1u : 0u) << i;
-              left &= ~own;
-              shader.template shade<true>(*owners[k].t, owners[k].varyings, qx, qy, own, rows,
-                                          stats);
-            }
-          }
-        }
-      }
-    } catch (...) {
-      reset();  // keep the buffer all ~0u for the next tile, even when a functor throws
-      throw;
-    }
-    reset();
+  };
+  if (!hsr) {
+    forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t) {
+      const float* v = vary + t.varyings;
+      rasterizeTriangle<T>(t, area, rowsOf,
+                           [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
+                             shader.shade(t, v, qx, qy, mask, rows, stats);
+                           });
+    });
+    return;
   }
+  // Pass 1: depth test and depth writes, recording which triangle owns each pixel.
+  struct Owner {
+    const TriangleSetup* t;
+    const float* varyings;
+  };
+  // The winner buffer is all ~0u between tiles: each tile resets what it wrote, so a tile with
+  // a few small triangles neither clears nor scans the whole 64x64 buffer.
+  thread_local std::vector<uint32_t> winner;
+  thread_local std::vector<Owner> owners;
+  if (winner.size() != size_t(kTileSize) * kTileSize)
+    winner.assign(size_t(kTileSize) * kTileSize, ~0u);
+  owners.clear();
+  PixelRect used;  // union of the triangles' bounding boxes within the tile
+  used.x0 = area.x1 + 1, used.y0 = area.y1 + 1, used.x1 = area.x0 - 1, used.y1 = area.y0 - 1;
+  // Clears what this tile wrote (the union of its triangles' boxes, widened to whole quads).
+  auto reset = [&] {
+    if (used.empty()) return;
+    const int32_t x0 = used.x0 & ~1, x1 = used.x1 | 1;
+    for (int32_t y = used.y0 & ~1; y <= (used.y1 | 1); ++y) {
+      uint32_t* row = winner.data() + size_t(y - oy) * kTileSize;
+      std::fill(row + (x0 - ox), row + (x1 - ox) + 1, ~0u);
+    }
+  };
+  try {
+    forEachTriangle([&](const TriangleSetup& t, const float* vary, uint32_t k) {
+      owners.push_back({&t, vary + t.varyings});
+      used.x0 = std::min(used.x0, std::max(t.bbox.x0, area.x0));
+      used.y0 = std::min(used.y0, std::max(t.bbox.y0, area.y0));
+      used.x1 = std::max(used.x1, std::min(t.bbox.x1, area.x1));
+      used.y1 = std::max(used.y1, std::min(t.bbox.y1, area.y1));
+      if constexpr (!Trace::enabled && std::is_same_v<T, simd::qfloat>) {
+        if (avx2Resolve) {
+          stats.earlyRejected +=
+              resolveTriangleAvx2(resolveJob(plan, tv, t, area, winner.data(), ox, oy, k));
+          return;
+        }
+      }
+      rasterizeTriangle<T>(t, area, rowsOf,
+                           [&](int32_t qx, int32_t qy, unsigned mask, const QuadRows& rows) {
+                             shader.resolve(t, k, qx, qy, mask, rows, winner.data(), ox, oy, stats);
+                           });
+    });
+    if (!used.empty() && tv.color) {
+      // Pass 2: every quad of the region, once per triangle that owns some of its pixels, on
+      // exactly those lanes. Each pixel is written once, so the order of these calls cannot
+      // matter. (Depth-only draws are done after pass 1.)
+      for (int32_t qy = used.y0 & ~1; qy <= used.y1; qy += 2) {
+        const QuadRows rows = rowsOf(qy);
+        const uint32_t* w0 = winner.data() + size_t(qy - oy) * kTileSize;
+        const uint32_t* w1 = w0 + kTileSize;
+        for (int32_t qx = used.x0 & ~1; qx <= used.x1; qx += 2) {
+          const size_t x = size_t(qx - ox);
+          uint32_t id[4] = {w0[x], w0[x + 1], w1[x], w1[x + 1]};
+          unsigned left = (id[0] != ~0u ? 1u : 0u) | (id[1] != ~0u ? 2u : 0u) |
+                          (id[2] != ~0u ? 4u : 0u) | (id[3] != ~0u ? 8u : 0u);
+          while (left) {
+            const uint32_t k = id[__builtin_ctz(left)];
+            unsigned own = 0;
+            for (int i = 0; i < 4; ++i) own |= (id[i] == k ? 1u : 0u) << i;
+            left &= ~own;
+            shader.template shade<true>(*owners[k].t, owners[k].varyings, qx, qy, own, rows, stats);
+          }
+        }
+      }
+    }
+  } catch (...) {
+    reset();  // keep the buffer all ~0u for the next tile, even when a functor throws
+    throw;
+  }
+  reset();
 }
 
 /// All tiles of a draw outside a render pass, in parallel, straight into the framebuffer.
@@ -429,8 +429,8 @@ namespace detail {
 // draws, and the traced one must not take the untraced one's share of the compiler's inlining.
 template <class VS, class FS, class Tess>
 [[gnu::cold, gnu::noinline]] DrawStats drawTracedCold(const DrawCall& call, const Framebuffer& fb,
-                                                     const VS& vs, const FS& fs,
-                                                     PixelTrace& trace, const Tess& tess) {
+                                                      const VS& vs, const FS& fs, PixelTrace& trace,
+                                                      const Tess& tess) {
   return draw(call, fb, vs, fs, tess, &trace);
 }
 }  // namespace detail
